@@ -1,0 +1,14 @@
+# The `probecal` executable. No window yet: subcommands run headless on QCoreApplication.
+add_executable(probecal
+  main.cpp
+  cli_support.cpp
+  cmd_apply.cpp
+  cmd_export.cpp
+  cmd_fit.cpp
+  cmd_survey.cpp
+  fit_options.cpp
+)
+target_link_libraries(probecal PRIVATE probecal::calibration probecal::core Qt6::Core
+                                       nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal PRIVATE PROBECAL_VERSION="${PROJECT_VERSION}")
+probecal_target_defaults(probecal)

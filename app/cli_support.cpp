@@ -1,0 +1,126 @@
+#include "cli_support.hpp"
+
+#include <QCryptographicHash>
+#include <QDateTime>
+#include <QFile>
+
+#include <cstdio>
+#include <unistd.h>
+
+#include "probecal/core/delimited_text.hpp"
+
+namespace probecal::app {
+
+int Fail(std::string_view command, const Error& error, int exit_code) {
+  std::fprintf(stderr, "probecal %.*s: error: %s\n", static_cast<int>(command.size()),
+               command.data(), error.ToString().c_str());
+  if (exit_code >= 0) return exit_code;
+  switch (error.code) {
+    case ErrorCode::kParse:
+    case ErrorCode::kInvalidArgument:
+    case ErrorCode::kUnsupported:
+    case ErrorCode::kIo: return kExitBadInput;
+    case ErrorCode::kNumerical:
+    case ErrorCode::kCancelled: break;
+  }
+  return kExitFailure;
+}
+
+int FailUsage(std::string_view command, const QString& message) {
+  std::fprintf(stderr, "probecal %.*s: error: %s (see probecal %.*s --help)\n",
+               static_cast<int>(command.size()), command.data(), qPrintable(message),
+               static_cast<int>(command.size()), command.data());
+  return kExitBadInput;
+}
+
+bool ParseOrExplain(QCommandLineParser& parser, const QStringList& arguments, int& exit_code) {
+  const QString command = arguments.value(0);
+  parser.addHelpOption();
+  QStringList argv = arguments;
+  argv[0] = QStringLiteral("probecal ") + command;
+  if (!parser.parse(argv)) {
+    exit_code = FailUsage(command.toStdString(), parser.errorText());
+    return false;
+  }
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    exit_code = kExitOk;
+    return false;
+  }
+  if (!parser.positionalArguments().isEmpty()) {
+    exit_code = FailUsage(command.toStdString(),
+                          QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments()[0]));
+    return false;
+  }
+  return true;
+}
+
+ProgressCallback StderrProgress(bool force) {
+  if (!force && ::isatty(STDERR_FILENO) == 0) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [start](double fraction, std::string_view stage) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::string eta = "";
+    if (fraction > 0.02 && fraction < 1.0) {
+      eta = "  ETA " + Fixed(elapsed * (1.0 - fraction) / fraction, 0) + " s";
+    }
+    std::fprintf(stderr, "\r[%3.0f%%] %-40.40s%s\033[K", 100.0 * fraction,
+                 std::string(stage).c_str(), eta.c_str());
+    if (fraction >= 1.0) std::fputc('\n', stderr);
+    std::fflush(stderr);
+    return true;
+  };
+}
+
+calibration::SourceFile DescribeSource(const std::string& path) {
+  calibration::SourceFile f;
+  f.path = path;
+  QFile file(QString::fromStdString(path));
+  if (file.open(QIODevice::ReadOnly)) {
+    QCryptographicHash hash(QCryptographicHash::Sha256);
+    hash.addData(&file);
+    f.sha256 = hash.result().toHex().toStdString();
+    f.bytes = static_cast<std::uint64_t>(file.size());
+  }
+  return f;
+}
+
+calibration::Provenance MakeProvenance(const std::vector<std::string>& sources,
+                                       const QStringList& arguments) {
+  calibration::Provenance p;
+  for (const auto& s : sources) p.sources.push_back(DescribeSource(s));
+  p.created_utc = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
+  p.software = std::string("probecal ") + PROBECAL_VERSION;
+  p.command = ("probecal " + arguments.join(QLatin1Char(' '))).toStdString();
+  return p;
+}
+
+std::string Fixed(double value, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, value);
+  return buf;
+}
+
+std::string Pad(std::string_view text, std::size_t width, bool right_align) {
+  std::string s(text);
+  if (s.size() >= width) return s;
+  const std::string fill(width - s.size(), ' ');
+  return right_align ? fill + s : s + fill;
+}
+
+Result<std::vector<double>> ParseNumberList(const QString& text, const char* what) {
+  std::vector<double> out;
+  for (const QString& item : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+    const auto v = text::ParseDouble(item.toStdString());
+    if (!v) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       std::string(what) + ": '" + item.toStdString() + "' is not a number");
+    }
+    out.push_back(*v);
+  }
+  if (out.empty()) return MakeError(ErrorCode::kInvalidArgument, std::string(what) + ": empty list");
+  return out;
+}
+
+}  // namespace probecal::app

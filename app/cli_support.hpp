@@ -1,0 +1,50 @@
+// Shared plumbing of the subcommands: exit codes, error printing, the stderr progress line,
+// file hashing for provenance, and small text-table formatting.
+#pragma once
+
+#include <QCommandLineParser>
+#include <QString>
+#include <QStringList>
+
+#include <chrono>
+#include <string>
+#include <string_view>
+
+#include "probecal/calibration/calibration_file.hpp"
+#include "probecal/core/error.hpp"
+#include "probecal/core/progress.hpp"
+
+namespace probecal::app {
+
+// Exit codes shared by every subcommand.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,     // the work itself failed (numerical, I/O while writing)
+  kExitBadInput = 2,    // bad command line or bad input file
+  kExitGateFailed = 3,  // the result was computed but missed its acceptance limits
+};
+
+// Prints "probecal <command>: error: <error>" to stderr and returns `exit_code`, or when it is
+// negative the code that fits the error (input problems, unreadable files included, give
+// kExitBadInput; numerical failures kExitFailure). Failed writes pass kExitFailure.
+int Fail(std::string_view command, const Error& error, int exit_code = -1);
+int FailUsage(std::string_view command, const QString& message);
+
+// Parses `arguments` (arguments[0] is the subcommand name); on --help prints help and returns
+// false with exit_code 0, on errors prints them and returns false with kExitBadInput.
+bool ParseOrExplain(QCommandLineParser& parser, const QStringList& arguments, int& exit_code);
+
+// A progress line on stderr ("\r[ 42%] stage  ETA 3 s") when stderr is a terminal or forced.
+ProgressCallback StderrProgress(bool force);
+
+calibration::SourceFile DescribeSource(const std::string& path);
+calibration::Provenance MakeProvenance(const std::vector<std::string>& sources,
+                                       const QStringList& arguments);
+
+std::string Fixed(double value, int digits);
+std::string Pad(std::string_view text, std::size_t width, bool right_align = true);
+
+// Parses "0.10,0.20" into numbers.
+Result<std::vector<double>> ParseNumberList(const QString& text, const char* what);
+
+}  // namespace probecal::app

@@ -1,0 +1,98 @@
+// probecal apply: apply a calibration file to a table of hole pressures (docs/apply-input.md) and
+// write alpha, beta, q, Ps, P0, |U|, u, v, w per row.
+#include <QCommandLineParser>
+
+#include <cstdio>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/pressure_table.hpp"
+#include "probecal/core/apply_calibration.hpp"
+#include "probecal/core/delimited_text.hpp"
+#include "probecal/core/file_io.hpp"
+
+namespace probecal::app {
+namespace {
+
+Result<std::optional<double>> OptionalNumber(const QCommandLineParser& p, const QString& name) {
+  if (!p.isSet(name)) return std::optional<double>{};
+  const auto v = text::ParseDouble(p.value(name).toStdString());
+  if (!v || !std::isfinite(*v)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "--" + name.toStdString() + ": '" + p.value(name).toStdString() +
+                         "' is not a number");
+  }
+  return std::optional<double>(*v);
+}
+
+}  // namespace
+
+int RunApply(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("Apply a probe calibration to hole pressures. Input columns P1..P5[unit] "
+                     "(required), Pref[unit], T[C|K], RH[%] (optional); other columns are "
+                     "copied. See docs/apply-input.md."));
+  parser.addOption({QStringLiteral("calibration"), QStringLiteral("Calibration file (JSON)."),
+                    QStringLiteral("CAL.json")});
+  parser.addOption({QStringLiteral("input"), QStringLiteral("Pressure table (CSV)."),
+                    QStringLiteral("PRESSURES.csv")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("Output table (CSV)."), QStringLiteral("OUT.csv")});
+  parser.addOption({QStringLiteral("reference-pressure-pa"),
+                    QStringLiteral("Absolute pressure of the transducer reference when the input "
+                                   "has no Pref column."),
+                    QStringLiteral("Pa")});
+  parser.addOption({QStringLiteral("temperature-k"),
+                    QStringLiteral("Static air temperature when the input has no T column."),
+                    QStringLiteral("K")});
+  parser.addOption({QStringLiteral("rh-pct"),
+                    QStringLiteral("Relative humidity when the input has no RH column."),
+                    QStringLiteral("%")});
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  const QString cal_path = parser.value(QStringLiteral("calibration"));
+  const QString in_path = parser.value(QStringLiteral("input"));
+  const QString out_path = parser.value(QStringLiteral("output"));
+  if (cal_path.isEmpty() || in_path.isEmpty() || out_path.isEmpty()) {
+    return FailUsage("apply", QStringLiteral("--calibration, --input and -o are all required"));
+  }
+  ApplyOptions options;
+  for (auto [slot, name] :
+       {std::pair{&options.ambient.reference_pressure_pa, QStringLiteral("reference-pressure-pa")},
+        std::pair{&options.ambient.temperature_k, QStringLiteral("temperature-k")},
+        std::pair{&options.ambient.relative_humidity_pct, QStringLiteral("rh-pct")}}) {
+    auto v = OptionalNumber(parser, name);
+    if (!v) return Fail("apply", v.error());
+    *slot = *v;
+  }
+  if (options.ambient.temperature_k && !(*options.ambient.temperature_k > 0.0)) {
+    return FailUsage("apply", QStringLiteral("--temperature-k must be > 0"));
+  }
+
+  auto doc = calibration::ReadCalibrationFile(cal_path.toStdString());
+  if (!doc) return Fail("apply", doc.error());
+  auto bytes = ReadFileBytes(in_path.toStdString());
+  if (!bytes) return Fail("apply", bytes.error());
+  auto table = calibration::ParsePressureTable(*bytes, in_path.toStdString());
+  if (!table) return Fail("apply", table.error());
+  const ProbeCalibration& cal = doc->calibration;
+  ApplySummary summary;
+  auto flow = ApplyCalibration(cal, calibration::SeriesFor(*table, cal.probe.ports), options,
+                               &summary);
+  if (!flow) return Fail("apply", flow.error());
+  if (auto ok = WriteFileAtomically(out_path.toStdString(),
+                                    calibration::FormatFlowTable(*table, *flow));
+      !ok) {
+    return Fail("apply", ok.error(), kExitFailure);
+  }
+  std::fprintf(stderr,
+               "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
+               "calibrated cone, %zu outside calibrated speeds, %zu unresolved)\n",
+               summary.samples, qPrintable(out_path), summary.low_denominator,
+               summary.outside_cone, summary.outside_speed, summary.invalid);
+  return kExitOk;
+}
+
+}  // namespace probecal::app

@@ -1,0 +1,138 @@
+// probecal fit: fit one probe's calibration from Aeroprobe PCF files (one per speed), judge it on
+// the files' validation points, print the validation table (or --json), write CAL.json.
+#include <QCommandLineParser>
+
+#include <cstdio>
+#include <set>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "fit_options.hpp"
+#include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/fit.hpp"
+#include "probecal/core/file_io.hpp"
+
+namespace probecal::app {
+namespace {
+
+void PrintStatsRow(const char* name, const ErrorStats& s, double scale) {
+  std::printf("  %-10s %9s %9s %9s %9s %5zu\n", name, Fixed(s.rmse * scale, 4).c_str(),
+              Fixed(s.p95_abs * scale, 4).c_str(), Fixed(s.max_abs * scale, 4).c_str(),
+              Fixed(s.bias * scale, 4).c_str(), s.n);
+}
+
+void PrintReport(const calibration::FitResult& fit, double max_cone, bool bins) {
+  const ProbeCalibration& cal = fit.calibration;
+  std::printf("probe %s  method %s  coefficients %s  speeds %zu\n", cal.probe.serial.c_str(),
+              std::string(ToString(cal.speeds.front().method)).c_str(),
+              std::string(ToString(cal.coefficients)).c_str(), cal.speeds.size());
+  std::printf("  %-28s %6s %6s %6s  orders(alpha beta Cpt Cps)\n", "source", "Mach", "n_fit",
+              "n_val");
+  for (std::size_t k = 0; k < fit.speeds.size(); ++k) {
+    const auto& r = fit.speeds[k];
+    const std::string name = std::filesystem::path(r.source).filename().string();
+    std::printf("  %-28s %6s %6zu %6zu  %d %d %d %d\n", name.c_str(),
+                Fixed(cal.speeds[k].conditions.mach, 4).c_str(), r.n_fit, r.n_validation,
+                r.orders[0], r.orders[1], r.orders[2], r.orders[3]);
+  }
+  std::printf("validation on %zu points the fit never saw (cone <= %s deg)\n",
+              fit.validation.n_points, Fixed(max_cone, 1).c_str());
+  std::printf("  %-10s %9s %9s %9s %9s %5s\n", "output", "RMSE", "p95", "max", "bias", "n");
+  PrintStatsRow("alpha[deg]", fit.validation.alpha_deg, 1.0);
+  PrintStatsRow("beta[deg]", fit.validation.beta_deg, 1.0);
+  PrintStatsRow("q[%]", fit.validation.q_rel, 100.0);
+  if (bins) {
+    std::printf("per bin (%s deg): alpha range, beta range, n, RMSE alpha, beta [deg], q [%%]\n",
+                Fixed(fit.validation.bin_width_deg, 1).c_str());
+    for (const auto& b : fit.validation.bins) {
+      std::printf("  [%6.1f,%6.1f) [%6.1f,%6.1f) %4zu %8s %8s %8s\n", b.alpha_lo_deg,
+                  b.alpha_hi_deg, b.beta_lo_deg, b.beta_hi_deg, b.alpha_deg.n,
+                  Fixed(b.alpha_deg.rmse, 4).c_str(), Fixed(b.beta_deg.rmse, 4).c_str(),
+                  Fixed(100 * b.q_rel.rmse, 3).c_str());
+    }
+  }
+  for (const auto& w : fit.warnings) std::printf("warning: %s\n", w.c_str());
+  if (!fit.gate.passed) {
+    for (const auto& f : fit.gate.failures) std::printf("gate FAILED: %s\n", f.c_str());
+  }
+}
+
+}  // namespace
+
+int RunFit(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("Fit a five-hole-probe calibration from Aeroprobe PCF files (one file per "
+                     "speed of one probe), validated on the files' independent test points."));
+  parser.addOption({QStringLiteral("pcf"), QStringLiteral("Calibration file (repeat for speeds)."),
+                    QStringLiteral("FILE")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("Write the calibration to this JSON file."),
+                    QStringLiteral("CAL.json")});
+  parser.addOption({QStringLiteral("json"), QStringLiteral("Print a JSON summary to stdout.")});
+  parser.addOption({QStringLiteral("bins"), QStringLiteral("Also print the per-bin table.")});
+  parser.addOption({QStringLiteral("tip-diameter-mm"),
+                    QStringLiteral("Probe tip diameter (enables Reynolds numbers)."),
+                    QStringLiteral("mm")});
+  parser.addOption({QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
+  AddFitOptions(parser);
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  const QStringList files = parser.values(QStringLiteral("pcf"));
+  if (files.isEmpty()) return FailUsage("fit", QStringLiteral("at least one --pcf FILE is needed"));
+  auto options = ReadFitOptions(parser);
+  if (!options) return Fail("fit", options.error());
+
+  std::vector<calibration::SpeedData> speeds;
+  std::vector<std::string> sources;
+  ProbeDescription probe;
+  std::set<long> machs;
+  for (const QString& f : files) {
+    auto pcf = calibration::ReadPcfFile(f.toStdString());
+    if (!pcf) return Fail("fit", pcf.error());
+    if (speeds.empty()) {
+      probe = calibration::ProbeFromPcf(*pcf);
+    } else if (pcf->serial != probe.serial) {
+      return Fail("fit", Error{ErrorCode::kInvalidArgument,
+                               "serial " + pcf->serial + " differs from " + probe.serial +
+                                   ": one calibration is made from files of one probe",
+                               pcf->source, 0, -1});
+    }
+    if (!machs.insert(std::lround(pcf->mach_nominal * 1e4)).second) {
+      return Fail("fit", Error{ErrorCode::kInvalidArgument,
+                               "a second file at nominal Mach " + Fixed(pcf->mach_nominal, 3),
+                               pcf->source, 0, -1});
+    }
+    speeds.push_back(calibration::SpeedDataFromPcf(*pcf, probe.ports));
+    sources.push_back(f.toStdString());
+  }
+  if (parser.isSet(QStringLiteral("tip-diameter-mm"))) {
+    bool ok = false;
+    const double mm = parser.value(QStringLiteral("tip-diameter-mm")).toDouble(&ok);
+    if (!ok || !(mm > 0.0)) return FailUsage("fit", QStringLiteral("--tip-diameter-mm must be > 0"));
+    probe.tip.diameter_m = mm * 1e-3;
+  }
+  auto fit = calibration::FitProbeCalibration(
+      probe, speeds, *options, StderrProgress(parser.isSet(QStringLiteral("progress"))));
+  if (!fit) return Fail("fit", fit.error());
+
+  // A calibration that misses its acceptance gate is reported but never written.
+  const std::string out_path = fit->gate.passed
+                                   ? parser.value(QStringLiteral("output")).toStdString()
+                                   : std::string();
+  if (!out_path.empty()) {
+    const auto doc = calibration::MakeDocument(*fit, MakeProvenance(sources, arguments));
+    if (auto ok = WriteFileAtomically(out_path, calibration::WriteCalibrationJson(doc)); !ok) {
+      return Fail("fit", ok.error(), kExitFailure);
+    }
+  }
+  if (parser.isSet(QStringLiteral("json"))) {
+    std::fputs(calibration::FitSummaryJson(*fit, out_path).c_str(), stdout);
+  } else {
+    PrintReport(*fit, options->validation_max_cone_deg, parser.isSet(QStringLiteral("bins")));
+    if (!out_path.empty()) std::printf("calibration written to %s\n", out_path.c_str());
+  }
+  return fit->gate.passed ? kExitOk : kExitGateFailed;
+}
+
+}  // namespace probecal::app

@@ -1,0 +1,47 @@
+// probecal: five-hole-probe calibration workstation. This build is headless: every function is a
+// subcommand on QCoreApplication (the GUI arrives with probecal::ui).
+#include <QCoreApplication>
+#include <QStringList>
+
+#include <cstdio>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: probecal <command> [options]   (probecal <command> --help for its options)\n"
+    "\n"
+    "commands:\n"
+    "  fit         fit a probe calibration from Aeroprobe PCF files and validate it\n"
+    "  apply       apply a calibration file to a table of hole pressures\n"
+    "  survey      fit and validate every PCF file below a folder; fleet statistics\n"
+    "  pcf-export  write the points of a PCF file as an apply input table\n"
+    "  version     print the version\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName(QStringLiteral("probecal"));
+  QCoreApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));
+  const QStringList args = QCoreApplication::arguments().mid(1);
+  const QString command = args.value(0);
+  using namespace probecal::app;
+  if (command.isEmpty() || command == QStringLiteral("--help") || command == QStringLiteral("-h") ||
+      command == QStringLiteral("help")) {
+    std::fputs(kUsage, command.isEmpty() ? stderr : stdout);
+    return command.isEmpty() ? kExitBadInput : kExitOk;
+  }
+  if (command == QStringLiteral("version") || command == QStringLiteral("--version")) {
+    std::printf("probecal %s\n", PROBECAL_VERSION);
+    return kExitOk;
+  }
+  if (command == QStringLiteral("fit")) return RunFit(args);
+  if (command == QStringLiteral("apply")) return RunApply(args);
+  if (command == QStringLiteral("survey")) return RunSurvey(args);
+  if (command == QStringLiteral("pcf-export")) return RunPcfExport(args);
+  std::fprintf(stderr, "probecal: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
+  return kExitBadInput;
+}

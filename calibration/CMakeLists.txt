@@ -1,0 +1,19 @@
+# probecal::calibration: from calibration data to a versioned probe calibration. Readers of
+# wind-tunnel files (Aeroprobe PCF), fit orchestration and validation, calibration files (JSON),
+# and the tabular pressure input of `probecal apply`.
+add_library(probecal_calibration
+  src/calibration_points.cpp
+  src/fit.cpp
+  src/calibration_file.cpp
+  src/pcf_reader.cpp
+  src/pressure_table.cpp
+  src/report_json.cpp
+  src/survey.cpp
+)
+add_library(probecal::calibration ALIAS probecal_calibration)
+target_include_directories(probecal_calibration PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(probecal_calibration
+  PUBLIC probecal::core
+  PRIVATE nlohmann_json::nlohmann_json)
+probecal_target_defaults(probecal_calibration)

@@ -1,0 +1,407 @@
+#include "probecal/calibration/calibration_file.hpp"
+
+#include <memory>
+
+#include "probecal/core/file_io.hpp"
+#include "json_support.hpp"
+#include "report_json.hpp"
+
+namespace probecal::calibration {
+namespace {
+
+using json_support::Num;
+using json_support::Reader;
+using nlohmann::json;
+
+constexpr std::string_view kAngleConvention =
+    "body axes x forward, y starboard, z down; U_r = probe velocity relative to air; "
+    "[u,v,w] = |U_r| [1, tan(beta), tan(alpha)] / sqrt(1 + tan^2 alpha + tan^2 beta)";
+constexpr std::string_view kBasis = "legendre-total-degree";
+
+json OptionalToJson(const std::optional<double>& v) { return v ? Num(*v) : json(nullptr); }
+
+json ProbeToJson(const ProbeDescription& p) {
+  json ports = {{"centre", p.ports.centre}, {"right", p.ports.right}, {"left", p.ports.left},
+                {"down", p.ports.down},     {"up", p.ports.up}};
+  ports["body_static"] = p.ports.body_static ? json(*p.ports.body_static) : json(nullptr);
+  return json{{"serial", p.serial},
+              {"model", p.model},
+              {"holes", p.hole_count},
+              {"port_numbering", p.port_numbering},
+              {"ports", ports},
+              {"tip",
+               {{"shape", std::string(ToString(p.tip.shape))},
+                {"diameter_m", OptionalToJson(p.tip.diameter_m)},
+                {"cone_half_angle_deg", OptionalToJson(p.tip.cone_half_angle_deg)},
+                {"hole_angle_deg", OptionalToJson(p.tip.hole_angle_deg)}}},
+              {"notes", p.notes}};
+}
+
+json ConditionsToJson(const FlowConditions& c) {
+  return json{{"mach", Num(c.mach)},
+              {"mach_nominal", Num(c.mach_nominal)},
+              {"dynamic_pressure_pa", Num(c.dynamic_pressure_pa)},
+              {"static_pressure_pa", Num(c.static_pressure_pa)},
+              {"temperature_k", Num(c.temperature_k)},
+              {"relative_humidity_pct", Num(c.relative_humidity_pct)},
+              {"density_kg_m3", Num(c.density_kg_m3)},
+              {"speed_m_s", Num(c.speed_m_s)},
+              {"reynolds", Num(c.reynolds)}};
+}
+
+json SpeedToJson(const SpeedCalibration& s) {
+  json j = {{"conditions", ConditionsToJson(s.conditions)},
+            {"method", std::string(ToString(s.method))},
+            {"max_cone_deg", s.max_cone_deg},
+            {"n_fit", s.n_fit}};
+  if (s.method == SurfaceMethod::kPolynomial) {
+    json surfaces = json::object();
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      const PolynomialSurface& p = s.surfaces[k];
+      surfaces[std::string(OutputName(k))] = {
+          {"basis", kBasis},
+          {"order", p.order},
+          {"input_centre", {p.scaling.centre[0], p.scaling.centre[1]}},
+          {"input_half_range", {p.scaling.half_range[0], p.scaling.half_range[1]}},
+          {"coefficients", p.coefficients}};
+    }
+    j["surfaces"] = surfaces;
+    if (s.cv_rmse.size() > 0) {
+      json rmse = json::object();
+      for (int k = 0; k < kSurfaceOutputCount && k < s.cv_rmse.cols(); ++k) {
+        json col = json::array();
+        for (Eigen::Index r = 0; r < s.cv_rmse.rows(); ++r) col.push_back(Num(s.cv_rmse(r, k)));
+        rmse[std::string(OutputName(k))] = col;
+      }
+      j["cross_validation"] = {{"min_order", s.cv_min_order}, {"rmse", rmse}};
+    }
+  } else {
+    const LocalSurface& l = *s.local;
+    json points = {{"cp_yaw", l.x()}, {"cp_pitch", l.y()}};
+    json settings = json::object();
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      std::vector<double> col(l.values().rows());
+      for (Eigen::Index r = 0; r < l.values().rows(); ++r) col[r] = l.values()(r, k);
+      points[std::string(OutputName(k))] = col;
+      settings[std::string(OutputName(k))] = {{"neighbours", l.settings()[k].neighbours},
+                                              {"degree", l.settings()[k].degree}};
+      if (!l.loo_rmse().empty()) {
+        settings[std::string(OutputName(k))]["loo_rmse"] = Num(l.loo_rmse()[k]);
+      }
+    }
+    j["local"] = {{"input_centre", {l.scaling().centre[0], l.scaling().centre[1]}},
+                  {"input_half_range", {l.scaling().half_range[0], l.scaling().half_range[1]}},
+                  {"settings", settings},
+                  {"points", points}};
+  }
+  return j;
+}
+
+Result<std::optional<double>> OptionalNumber(const Reader& rd, const json& obj,
+                                             const std::string& path, const char* key) {
+  if (!obj.contains(key) || obj[key].is_null()) return std::optional<double>{};
+  auto v = rd.Number(obj, path, key);
+  if (!v) return std::unexpected(v.error());
+  return std::optional<double>(*v);
+}
+
+Result<ProbeDescription> ProbeFromJson(const Reader& rd, const json& j) {
+  ProbeDescription p;
+  auto serial = rd.String(j, "probe", "serial");
+  auto holes = rd.Integer(j, "probe", "holes");
+  auto ports = rd.Member(j, "probe", "ports");
+  if (!serial) return std::unexpected(serial.error());
+  if (!holes) return std::unexpected(holes.error());
+  if (!ports) return std::unexpected(ports.error());
+  p.serial = *serial;
+  p.hole_count = *holes;
+  p.model = rd.OptionalString(j, "model");
+  p.port_numbering = rd.OptionalString(j, "port_numbering");
+  p.notes = rd.OptionalString(j, "notes");
+  for (auto [slot, key] : {std::pair{&p.ports.centre, "centre"}, std::pair{&p.ports.right, "right"},
+                           std::pair{&p.ports.left, "left"}, std::pair{&p.ports.down, "down"},
+                           std::pair{&p.ports.up, "up"}}) {
+    auto v = rd.Integer(**ports, "probe.ports", key);
+    if (!v) return std::unexpected(v.error());
+    *slot = *v;
+  }
+  if ((*ports)->contains("body_static") && !(**ports)["body_static"].is_null()) {
+    auto v = rd.Integer(**ports, "probe.ports", "body_static");
+    if (!v) return std::unexpected(v.error());
+    p.ports.body_static = *v;
+  }
+  if (j.contains("tip")) {
+    const json& t = j["tip"];
+    if (auto shape = ParseTipShape(rd.OptionalString(t, "shape").empty()
+                                       ? "unknown"
+                                       : rd.OptionalString(t, "shape"))) {
+      p.tip.shape = *shape;
+    } else {
+      return rd.Fail("probe.tip.shape", shape.error().message);
+    }
+    for (auto [slot, key] : {std::pair{&p.tip.diameter_m, "diameter_m"},
+                             std::pair{&p.tip.cone_half_angle_deg, "cone_half_angle_deg"},
+                             std::pair{&p.tip.hole_angle_deg, "hole_angle_deg"}}) {
+      auto v = OptionalNumber(rd, t, "probe.tip", key);
+      if (!v) return std::unexpected(v.error());
+      *slot = *v;
+    }
+  }
+  return p;
+}
+
+Result<FlowConditions> ConditionsFromJson(const Reader& rd, const json& j, const std::string& path) {
+  FlowConditions c;
+  for (auto [slot, key] : {std::pair{&c.mach, "mach"}, std::pair{&c.mach_nominal, "mach_nominal"},
+                           std::pair{&c.dynamic_pressure_pa, "dynamic_pressure_pa"},
+                           std::pair{&c.static_pressure_pa, "static_pressure_pa"},
+                           std::pair{&c.temperature_k, "temperature_k"},
+                           std::pair{&c.density_kg_m3, "density_kg_m3"},
+                           std::pair{&c.speed_m_s, "speed_m_s"}, std::pair{&c.reynolds, "reynolds"}}) {
+    auto v = rd.Number(j, path, key);
+    if (!v) return std::unexpected(v.error());
+    *slot = *v;
+  }
+  auto rh = rd.OptionalNumber(j, path, "relative_humidity_pct", 0.0);
+  if (!rh) return std::unexpected(rh.error());
+  c.relative_humidity_pct = std::isfinite(*rh) ? *rh : 0.0;
+  return c;
+}
+
+Result<InputScaling> ScalingFromJson(const Reader& rd, const json& j, const std::string& path) {
+  auto centre = rd.Numbers(j, path, "input_centre");
+  auto half = rd.Numbers(j, path, "input_half_range");
+  if (!centre) return std::unexpected(centre.error());
+  if (!half) return std::unexpected(half.error());
+  if (centre->size() != 2 || half->size() != 2) return rd.Fail(path, "input scaling needs 2 values");
+  InputScaling s;
+  s.centre = {(*centre)[0], (*centre)[1]};
+  s.half_range = {(*half)[0], (*half)[1]};
+  return s;
+}
+
+Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const std::string& path) {
+  SpeedCalibration s;
+  auto cond = rd.Member(j, path, "conditions");
+  auto method = rd.String(j, path, "method");
+  auto cone = rd.Number(j, path, "max_cone_deg");
+  auto n_fit = rd.Integer(j, path, "n_fit");
+  if (!cond) return std::unexpected(cond.error());
+  if (!method) return std::unexpected(method.error());
+  if (!cone) return std::unexpected(cone.error());
+  if (!n_fit) return std::unexpected(n_fit.error());
+  auto c = ConditionsFromJson(rd, **cond, path + ".conditions");
+  if (!c) return std::unexpected(c.error());
+  s.conditions = *c;
+  s.max_cone_deg = *cone;
+  s.n_fit = *n_fit;
+  auto m = ParseSurfaceMethod(*method);
+  if (!m) return rd.Fail(path + ".method", m.error().message);
+  s.method = *m;
+  if (s.method == SurfaceMethod::kPolynomial) {
+    auto surfaces = rd.Member(j, path, "surfaces");
+    if (!surfaces) return std::unexpected(surfaces.error());
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      const std::string name(OutputName(k));
+      const std::string sp = path + ".surfaces." + name;
+      auto sj = rd.Member(**surfaces, path + ".surfaces", name.c_str());
+      if (!sj) return std::unexpected(sj.error());
+      if (rd.OptionalString(**sj, "basis") != kBasis) {
+        return rd.Fail(sp + ".basis", "unsupported basis (expected " + std::string(kBasis) + ")");
+      }
+      auto order = rd.Integer(**sj, sp, "order");
+      auto coef = rd.Numbers(**sj, sp, "coefficients");
+      auto scaling = ScalingFromJson(rd, **sj, sp);
+      if (!order) return std::unexpected(order.error());
+      if (!coef) return std::unexpected(coef.error());
+      if (!scaling) return std::unexpected(scaling.error());
+      s.surfaces[k] = PolynomialSurface{*order, *scaling, *coef};
+      if (auto ok = s.surfaces[k].Validate(); !ok) return rd.Fail(sp, ok.error().message);
+    }
+    return s;
+  }
+  auto local = rd.Member(j, path, "local");
+  if (!local) return std::unexpected(local.error());
+  const std::string lp = path + ".local";
+  auto scaling = ScalingFromJson(rd, **local, lp);
+  auto points = rd.Member(**local, lp, "points");
+  auto settings = rd.Member(**local, lp, "settings");
+  if (!scaling) return std::unexpected(scaling.error());
+  if (!points) return std::unexpected(points.error());
+  if (!settings) return std::unexpected(settings.error());
+  auto x = rd.Numbers(**points, lp + ".points", "cp_yaw");
+  auto y = rd.Numbers(**points, lp + ".points", "cp_pitch");
+  if (!x) return std::unexpected(x.error());
+  if (!y) return std::unexpected(y.error());
+  Eigen::MatrixXd values(static_cast<Eigen::Index>(x->size()), kSurfaceOutputCount);
+  std::vector<LocalFitSetting> fit_settings;
+  for (int k = 0; k < kSurfaceOutputCount; ++k) {
+    const std::string name(OutputName(k));
+    auto col = rd.Numbers(**points, lp + ".points", name.c_str());
+    if (!col) return std::unexpected(col.error());
+    if (col->size() != x->size()) return rd.Fail(lp + ".points." + name, "length differs from cp_yaw");
+    for (std::size_t r = 0; r < col->size(); ++r) values(static_cast<Eigen::Index>(r), k) = (*col)[r];
+    auto sj = rd.Member(**settings, lp + ".settings", name.c_str());
+    if (!sj) return std::unexpected(sj.error());
+    auto nb = rd.Integer(**sj, lp + ".settings." + name, "neighbours");
+    auto deg = rd.Integer(**sj, lp + ".settings." + name, "degree");
+    if (!nb) return std::unexpected(nb.error());
+    if (!deg) return std::unexpected(deg.error());
+    fit_settings.push_back({*nb, *deg});
+  }
+  auto built = LocalSurface::FromPoints(*x, *y, std::move(values), *scaling, fit_settings);
+  if (!built) return rd.Fail(lp, built.error().message);
+  s.local = std::make_shared<const LocalSurface>(std::move(*built));
+  return s;
+}
+
+}  // namespace
+
+CalibrationDocument MakeDocument(const FitResult& fit, Provenance provenance) {
+  CalibrationDocument d;
+  d.calibration = fit.calibration;
+  d.validation = fit.validation;
+  d.speed_reports = fit.speeds;
+  d.warnings = fit.warnings;
+  d.provenance = std::move(provenance);
+  return d;
+}
+
+std::string WriteCalibrationJson(const CalibrationDocument& d) {
+  const ProbeCalibration& c = d.calibration;
+  json speeds = json::array();
+  for (const auto& s : c.speeds) speeds.push_back(SpeedToJson(s));
+  json sources = json::array();
+  for (const auto& f : d.provenance.sources) {
+    sources.push_back({{"path", f.path}, {"sha256", f.sha256}, {"bytes", f.bytes}});
+  }
+  json reports = json::array();
+  for (const auto& r : d.speed_reports) reports.push_back(report_json::SpeedReportToJson(r));
+  json doc = {{"schema", kCalibrationSchema},
+              {"schema_version", kCalibrationSchemaVersion},
+              {"probe", ProbeToJson(c.probe)},
+              {"coefficients", std::string(ToString(c.coefficients))},
+              {"angle_convention", kAngleConvention},
+              {"min_denominator_fraction", c.min_denominator_fraction},
+              {"cone_margin_deg", c.cone_margin_deg},
+              {"speed_variable", std::string(ToString(c.speed_variable))},
+              {"speeds", speeds},
+              {"validation", d.validation ? report_json::ValidationToJson(*d.validation)
+                                          : json(nullptr)},
+              {"speed_reports", reports},
+              {"warnings", d.warnings},
+              {"provenance",
+               {{"software", d.provenance.software},
+                {"created_utc", d.provenance.created_utc},
+                {"command", d.provenance.command},
+                {"sources", sources}}}};
+  return doc.dump(1) + "\n";
+}
+
+Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::string_view source) {
+  const Reader rd{std::string(source)};
+  json doc;
+  try {
+    doc = json::parse(bytes);
+  } catch (const json::parse_error& e) {
+    return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
+                                 std::string(source), 0, static_cast<std::int64_t>(e.byte)});
+  }
+  if (!doc.is_object() || rd.OptionalString(doc, "schema") != kCalibrationSchema) {
+    return rd.Fail("schema", "not a probecal calibration file (schema != probecal.calibration)");
+  }
+  auto version = rd.Integer(doc, "", "schema_version");
+  if (!version) return std::unexpected(version.error());
+  if (*version != kCalibrationSchemaVersion) {
+    return rd.Fail("schema_version", "version " + std::to_string(*version) +
+                                         " is not supported (this build reads version " +
+                                         std::to_string(kCalibrationSchemaVersion) + ")");
+  }
+  CalibrationDocument d;
+  ProbeCalibration& c = d.calibration;
+  auto probe = rd.Member(doc, "", "probe");
+  if (!probe) return std::unexpected(probe.error());
+  auto p = ProbeFromJson(rd, **probe);
+  if (!p) return std::unexpected(p.error());
+  c.probe = *p;
+  auto coef = rd.String(doc, "", "coefficients");
+  if (!coef) return std::unexpected(coef.error());
+  auto def = ParseCoefficientDefinition(*coef);
+  if (!def) return rd.Fail("coefficients", def.error().message);
+  c.coefficients = *def;
+  auto frac = rd.Number(doc, "", "min_denominator_fraction");
+  if (!frac) return std::unexpected(frac.error());
+  c.min_denominator_fraction = *frac;
+  auto margin = rd.OptionalNumber(doc, "", "cone_margin_deg", 1.0);
+  if (!margin) return std::unexpected(margin.error());
+  c.cone_margin_deg = *margin;
+  auto var = rd.String(doc, "", "speed_variable");
+  if (!var) return std::unexpected(var.error());
+  auto sv = ParseSpeedVariable(*var);
+  if (!sv) return rd.Fail("speed_variable", sv.error().message);
+  c.speed_variable = *sv;
+  auto speeds = rd.Member(doc, "", "speeds");
+  if (!speeds) return std::unexpected(speeds.error());
+  if (!(*speeds)->is_array()) return rd.Fail("speeds", "expected an array");
+  for (std::size_t k = 0; k < (*speeds)->size(); ++k) {
+    auto s = SpeedFromJson(rd, (**speeds)[k], "speeds[" + std::to_string(k) + "]");
+    if (!s) return std::unexpected(s.error());
+    c.speeds.push_back(std::move(*s));
+  }
+  if (auto ok = c.Validate(); !ok) return rd.Fail("calibration", ok.error().message);
+  if (doc.contains("validation") && doc["validation"].is_object()) {
+    auto v = report_json::ValidationFromJson(rd, doc["validation"], "validation");
+    if (!v) return std::unexpected(v.error());
+    d.validation = *v;
+  }
+  if (doc.contains("provenance") && doc["provenance"].is_object()) {
+    const json& pj = doc["provenance"];
+    d.provenance.software = rd.OptionalString(pj, "software");
+    d.provenance.created_utc = rd.OptionalString(pj, "created_utc");
+    d.provenance.command = rd.OptionalString(pj, "command");
+    if (pj.contains("sources") && pj["sources"].is_array()) {
+      for (const json& f : pj["sources"]) {
+        SourceFile sf{rd.OptionalString(f, "path"), rd.OptionalString(f, "sha256"), 0};
+        if (f.contains("bytes") && f["bytes"].is_number_unsigned()) sf.bytes = f["bytes"].get<std::uint64_t>();
+        d.provenance.sources.push_back(sf);
+      }
+    }
+  }
+  if (doc.contains("warnings") && doc["warnings"].is_array()) {
+    for (const json& w : doc["warnings"]) {
+      if (w.is_string()) d.warnings.push_back(w.get<std::string>());
+    }
+  }
+  return d;
+}
+
+Result<CalibrationDocument> ReadCalibrationFile(const std::filesystem::path& path) {
+  auto bytes = ReadFileBytes(path);
+  if (!bytes) return std::unexpected(bytes.error());
+  return ParseCalibrationJson(*bytes, path.string());
+}
+
+std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_path) {
+  std::array<int, kSurfaceOutputCount> top{};
+  for (const auto& s : fit.calibration.speeds) {
+    const auto o = s.Orders();
+    for (int k = 0; k < kSurfaceOutputCount; ++k) top[k] = std::max(top[k], o[k]);
+  }
+  json speeds = json::array();
+  for (const auto& r : fit.speeds) speeds.push_back(report_json::SpeedReportToJson(r));
+  json j = {{"probe", fit.calibration.probe.serial},
+            {"method", std::string(ToString(fit.calibration.speeds.front().method))},
+            {"coefficients", std::string(ToString(fit.calibration.coefficients))},
+            {"n_fit", fit.n_fit},
+            {"n_validation", fit.n_validation},
+            {"orders", report_json::OrdersToJson(top)},
+            {"validation", report_json::ValidationToJson(fit.validation)},
+            {"speeds", speeds},
+            {"gate", {{"passed", fit.gate.passed}, {"failures", fit.gate.failures}}},
+            {"warnings", fit.warnings},
+            {"calibration_file",
+             calibration_path.empty() ? json(nullptr) : json(std::string(calibration_path))}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace probecal::calibration

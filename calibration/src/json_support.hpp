@@ -1,0 +1,95 @@
+// Private helpers for reading JSON documents into values with errors that name the file and the
+// JSON path of the offending member (e.g. "CAL.json: speeds[0].surfaces.alpha_deg.order: ...").
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "probecal/core/error.hpp"
+
+namespace probecal::calibration::json_support {
+
+using nlohmann::json;
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  std::unexpected<Error> Fail(const std::string& path, const std::string& what) const {
+    return std::unexpected(Error{ErrorCode::kParse, path + ": " + what, source_, 0, -1});
+  }
+
+  Result<const json*> Member(const json& obj, const std::string& path, const char* key) const {
+    if (!obj.is_object()) return Fail(path, "expected an object");
+    const auto it = obj.find(key);
+    if (it == obj.end()) return Fail(path, std::string("missing member '") + key + "'");
+    return &*it;
+  }
+
+  // Number or null (NaN).
+  Result<double> Number(const json& obj, const std::string& path, const char* key) const {
+    auto m = Member(obj, path, key);
+    if (!m) return std::unexpected(m.error());
+    if ((*m)->is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!(*m)->is_number()) return Fail(path + "." + key, "expected a number");
+    return (*m)->get<double>();
+  }
+
+  Result<double> OptionalNumber(const json& obj, const std::string& path, const char* key,
+                                double fallback) const {
+    if (!obj.is_object() || !obj.contains(key)) return fallback;
+    return Number(obj, path, key);
+  }
+
+  Result<int> Integer(const json& obj, const std::string& path, const char* key) const {
+    auto m = Member(obj, path, key);
+    if (!m) return std::unexpected(m.error());
+    if (!(*m)->is_number_integer()) return Fail(path + "." + key, "expected an integer");
+    return (*m)->get<int>();
+  }
+
+  Result<std::string> String(const json& obj, const std::string& path, const char* key) const {
+    auto m = Member(obj, path, key);
+    if (!m) return std::unexpected(m.error());
+    if (!(*m)->is_string()) return Fail(path + "." + key, "expected a string");
+    return (*m)->get<std::string>();
+  }
+
+  std::string OptionalString(const json& obj, const char* key) const {
+    if (obj.is_object() && obj.contains(key) && obj[key].is_string()) {
+      return obj[key].get<std::string>();
+    }
+    return {};
+  }
+
+  Result<std::vector<double>> Numbers(const json& obj, const std::string& path,
+                                      const char* key) const {
+    auto m = Member(obj, path, key);
+    if (!m) return std::unexpected(m.error());
+    if (!(*m)->is_array()) return Fail(path + "." + key, "expected an array of numbers");
+    std::vector<double> out;
+    out.reserve((*m)->size());
+    for (std::size_t i = 0; i < (*m)->size(); ++i) {
+      const json& v = (**m)[i];
+      if (!v.is_number()) {
+        return Fail(path + "." + key + "[" + std::to_string(i) + "]", "expected a number");
+      }
+      out.push_back(v.get<double>());
+    }
+    return out;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+// NaN and infinities become null (JSON has no spelling for them).
+inline json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace probecal::calibration::json_support

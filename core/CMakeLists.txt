@@ -1,0 +1,26 @@
+# probecal::core: plain C++ on Eigen. Units, flow-angle conventions, probe coefficients, surface
+# fits, calibration apply, air properties and validation statistics. No Qt, SQLite or devices.
+add_library(probecal_core
+  src/apply_calibration.cpp
+  src/atmosphere.cpp
+  src/coefficients.cpp
+  src/delimited_text.cpp
+  src/error.cpp
+  src/file_io.cpp
+  src/flow_angles.cpp
+  src/local_surface.cpp
+  src/polynomial_surface.cpp
+  src/probe.cpp
+  src/probe_calibration.cpp
+  src/statistics.cpp
+  src/surface_fit.cpp
+  src/units.cpp
+  src/validation.cpp
+)
+add_library(probecal::core ALIAS probecal_core)
+target_include_directories(probecal_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(probecal_core PUBLIC cxx_std_23)
+# Eigen types appear in public headers (surface samples, cross-validation tables).
+target_link_libraries(probecal_core PUBLIC Eigen3::Eigen)
+probecal_target_defaults(probecal_core)
