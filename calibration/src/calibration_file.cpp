@@ -1,5 +1,6 @@
 #include "probecal/calibration/calibration_file.hpp"
 
+#include <limits>
 #include <memory>
 
 #include "probecal/core/file_io.hpp"
@@ -180,6 +181,32 @@ Result<InputScaling> ScalingFromJson(const Reader& rd, const json& j, const std:
   return s;
 }
 
+// Informational CV table (RMSE per candidate order and output); unknown entries are null.
+Status CrossValidationFromJson(const Reader& rd, const json& j, const std::string& path,
+                               SpeedCalibration& s) {
+  auto min_order = rd.Integer(j, path, "min_order");
+  auto rmse = rd.Member(j, path, "rmse");
+  if (!min_order) return std::unexpected(min_order.error());
+  if (!rmse) return std::unexpected(rmse.error());
+  s.cv_min_order = *min_order;
+  for (int k = 0; k < kSurfaceOutputCount; ++k) {
+    const std::string name(OutputName(k));
+    auto col = rd.Member(**rmse, path + ".rmse", name.c_str());
+    if (!col) return std::unexpected(col.error());
+    if (!(*col)->is_array()) return rd.Fail(path + ".rmse." + name, "expected an array");
+    if (k == 0) s.cv_rmse.resize(static_cast<Eigen::Index>((*col)->size()), kSurfaceOutputCount);
+    if (static_cast<Eigen::Index>((*col)->size()) != s.cv_rmse.rows()) {
+      return rd.Fail(path + ".rmse." + name, "length differs from alpha_deg");
+    }
+    for (std::size_t r = 0; r < (*col)->size(); ++r) {
+      const json& v = (**col)[r];
+      s.cv_rmse(static_cast<Eigen::Index>(r), k) =
+          v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
+    }
+  }
+  return {};
+}
+
 Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const std::string& path) {
   SpeedCalibration s;
   auto cond = rd.Member(j, path, "conditions");
@@ -218,6 +245,10 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
       s.surfaces[k] = PolynomialSurface{*order, *scaling, *coef};
       if (auto ok = s.surfaces[k].Validate(); !ok) return rd.Fail(sp, ok.error().message);
     }
+    if (j.contains("cross_validation")) {
+      auto cv = CrossValidationFromJson(rd, j["cross_validation"], path + ".cross_validation", s);
+      if (!cv) return std::unexpected(cv.error());
+    }
     return s;
   }
   auto local = rd.Member(j, path, "local");
@@ -235,6 +266,7 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
   if (!y) return std::unexpected(y.error());
   Eigen::MatrixXd values(static_cast<Eigen::Index>(x->size()), kSurfaceOutputCount);
   std::vector<LocalFitSetting> fit_settings;
+  std::vector<double> loo;
   for (int k = 0; k < kSurfaceOutputCount; ++k) {
     const std::string name(OutputName(k));
     auto col = rd.Numbers(**points, lp + ".points", name.c_str());
@@ -248,8 +280,17 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
     if (!nb) return std::unexpected(nb.error());
     if (!deg) return std::unexpected(deg.error());
     fit_settings.push_back({*nb, *deg});
+    if ((*sj)->contains("loo_rmse")) {
+      auto r = rd.Number(**sj, lp + ".settings." + name, "loo_rmse");
+      if (!r) return std::unexpected(r.error());
+      loo.push_back(*r);
+    }
   }
-  auto built = LocalSurface::FromPoints(*x, *y, std::move(values), *scaling, fit_settings);
+  if (!loo.empty() && loo.size() != fit_settings.size()) {
+    return rd.Fail(lp + ".settings", "loo_rmse given for some outputs only");
+  }
+  auto built =
+      LocalSurface::FromPoints(*x, *y, std::move(values), *scaling, fit_settings, std::move(loo));
   if (!built) return rd.Fail(lp, built.error().message);
   s.local = std::make_shared<const LocalSurface>(std::move(*built));
   return s;
@@ -353,6 +394,15 @@ Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::st
     auto v = report_json::ValidationFromJson(rd, doc["validation"], "validation");
     if (!v) return std::unexpected(v.error());
     d.validation = *v;
+  }
+  if (doc.contains("speed_reports") && doc["speed_reports"].is_array()) {
+    const json& reports = doc["speed_reports"];
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      auto r = report_json::SpeedReportFromJson(rd, reports[k],
+                                                "speed_reports[" + std::to_string(k) + "]");
+      if (!r) return std::unexpected(r.error());
+      d.speed_reports.push_back(std::move(*r));
+    }
   }
   if (doc.contains("provenance") && doc["provenance"].is_object()) {
     const json& pj = doc["provenance"];

@@ -19,5 +19,7 @@ Result<ErrorStats> StatsFromJson(const json_support::Reader& rd, const nlohmann:
                                  const std::string& path);
 Result<ValidationReport> ValidationFromJson(const json_support::Reader& rd,
                                             const nlohmann::json& j, const std::string& path);
+Result<SpeedFitReport> SpeedReportFromJson(const json_support::Reader& rd, const nlohmann::json& j,
+                                           const std::string& path);
 
 }  // namespace probecal::calibration::report_json

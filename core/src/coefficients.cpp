@@ -1,6 +1,6 @@
 #include "probecal/core/coefficients.hpp"
 
-#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace probecal {
@@ -19,14 +19,19 @@ Result<CoefficientDefinition> ParseCoefficientDefinition(std::string_view text) 
 
 ProbeCoefficients ComputeCoefficients(CoefficientDefinition definition, const HolePressures& p) {
   ProbeCoefficients c;
-  if (definition == CoefficientDefinition::kWideAngle) {
-    c.side_mean = 0.5 * (std::min(p.right, p.left) + std::min(p.down, p.up));
-  } else {
-    c.side_mean = 0.25 * (p.right + p.left + p.down + p.up);
-  }
+  c.side_mean = 0.25 * (p.right + p.left + p.down + p.up);
   c.denominator = p.centre - c.side_mean;
-  c.cp_yaw = (p.right - p.left) / c.denominator;
-  c.cp_pitch = (p.down - p.up) / c.denominator;
+  const double dy = p.right - p.left;
+  const double dp = p.down - p.up;
+  if (definition == CoefficientDefinition::kWideAngle) {
+    // Smooth lower-of-each-pair: smin(a, b) = (a + b)/2 - (sqrt((a - b)^2 + s^2) - s)/2.
+    const double s =
+        kWideSmoothing * std::sqrt(c.denominator * c.denominator + 0.25 * (dy * dy + dp * dp));
+    c.side_mean -= 0.25 * (std::sqrt(dy * dy + s * s) + std::sqrt(dp * dp + s * s) - 2.0 * s);
+    c.denominator = p.centre - c.side_mean;
+  }
+  c.cp_yaw = dy / c.denominator;
+  c.cp_pitch = dp / c.denominator;
   return c;
 }
 

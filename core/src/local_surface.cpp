@@ -101,7 +101,8 @@ Status LocalSurfaceOptions::Validate() const {
 
 Result<LocalSurface> LocalSurface::FromPoints(std::vector<double> x, std::vector<double> y,
                                               Eigen::MatrixXd values, const InputScaling& scaling,
-                                              std::vector<LocalFitSetting> settings) {
+                                              std::vector<LocalFitSetting> settings,
+                                              std::vector<double> loo_rmse) {
   if (x.size() != y.size() || static_cast<Eigen::Index>(x.size()) != values.rows()) {
     return MakeError(ErrorCode::kInvalidArgument, "local surface: point arrays differ in length");
   }
@@ -117,6 +118,9 @@ Result<LocalSurface> LocalSurface::FromPoints(std::vector<double> x, std::vector
                            std::to_string(x.size()) + " points");
     }
   }
+  if (!loo_rmse.empty() && loo_rmse.size() != settings.size()) {
+    return MakeError(ErrorCode::kInvalidArgument, "local surface: one LOO RMSE per output needed");
+  }
   if (!values.allFinite()) {
     return MakeError(ErrorCode::kInvalidArgument, "local surface: values are not finite");
   }
@@ -126,6 +130,7 @@ Result<LocalSurface> LocalSurface::FromPoints(std::vector<double> x, std::vector
   s.y_ = std::move(y);
   s.values_ = std::move(values);
   s.settings_ = std::move(settings);
+  s.loo_rmse_ = std::move(loo_rmse);
   s.xs_.resize(s.x_.size());
   s.ys_.resize(s.y_.size());
   for (std::size_t i = 0; i < s.x_.size(); ++i) {

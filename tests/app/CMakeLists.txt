@@ -1,0 +1,15 @@
+# Command-line tests: run the real `probecal` executable as a user would.
+probecal_add_gtest(probecal_cli_tests
+  SOURCES cli_test.cpp
+  LIBS probecal::calibration probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>")
+add_dependencies(probecal_cli_tests probecal)
+
+# Issue #2 acceptance 1 as a user runs it: the documented survey command over the fixtures.
+add_test(NAME cli.survey_aeroprobe_fleet
+  COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328)
+# Issue #2 acceptance 3: M 0.10 + M 0.20 calibrations judged at M 0.15, median <= 0.06 deg.
+add_test(NAME cli.survey_multispeed
+  COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328
+          --train-mach 0.10,0.20 --test-mach 0.15 --median-angle-limit 0.06
+          --median-q-limit 0.007)

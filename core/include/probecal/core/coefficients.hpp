@@ -5,11 +5,19 @@
 //     Pbar = (P_right + P_left + P_down + P_up) / 4,   D = P_centre - Pbar
 //     Cp_yaw = (P_right - P_left) / D,   Cp_pitch = (P_down - P_up) / D
 //     Cp_total = (P_centre - P0) / D,    Cp_static = (Pbar - Ps) / D
-// D collapses towards zero (and changes sign) once the cone angle approaches the side-hole angle,
-// which is why wide-angle work uses a denominator built from the lower hole of each opposite pair:
-//     Pbar_w = (min(P_right, P_left) + min(P_down, P_up)) / 2,   D_w = P_centre - Pbar_w
-// with the same four formulas (Pbar_w in place of Pbar). D_w grows with the cone angle because the
-// leeward holes fall into suction while the centre hole stays near total pressure.
+// D collapses towards zero (and changes sign) once the cone angle approaches the side-hole angle:
+// the windward side hole then reads as much as the centre. The wide-angle definition replaces Pbar
+// by the mean of the lower hole of each opposite pair, which falls into suction on the leeward
+// side, so D_w = P_centre - Pbar_w keeps growing with the cone angle:
+//     Pbar_w = (smin(P_right, P_left) + smin(P_down, P_up)) / 2
+//     smin(a, b) = (a + b)/2 - (sqrt((a - b)^2 + s^2) - s)/2
+//     s = kWideSmoothing * sqrt((P_centre - Pbar)^2 + ((P_right - P_left)^2 + (P_down - P_up)^2)/4)
+// smin is min(a, b) smoothed over a width s that scales with the pressure spread, so the
+// coefficients stay smooth on the axes (a plain min puts a kink there that costs global
+// polynomial fits a factor of four on the Aeroprobe data) and D_w = D + O(angle^2) near the axis.
+// Numerators and the Cp_total / Cp_static formulas are unchanged, with Pbar_w for Pbar. On a
+// potential-flow sphere with 45 deg side holes Cp_yaw stays monotonic to ~76 deg cone
+// (Treaster-Yocum: 55 deg); see docs/calibration-method.md.
 #pragma once
 
 #include <string_view>
@@ -19,6 +27,11 @@
 namespace probecal {
 
 enum class CoefficientDefinition { kTreasterYocum, kWideAngle };
+
+// Smoothing width of the wide-angle definition, relative to the pressure spread. Smaller keeps
+// the range of the plain lower-of-pair definition, larger approaches Treaster-Yocum; 0.5 keeps
+// the range (monotonic to ~76 deg on the sphere model) at Treaster-Yocum accuracy within 20 deg.
+inline constexpr double kWideSmoothing = 0.5;
 
 std::string_view ToString(CoefficientDefinition definition);  // "treaster-yocum" | "wide"
 Result<CoefficientDefinition> ParseCoefficientDefinition(std::string_view text);
@@ -36,7 +49,7 @@ struct ProbeCoefficients {
   double cp_yaw = 0.0;
   double cp_pitch = 0.0;
   double side_mean = 0.0;    // Pbar (or Pbar_w)
-  double denominator = 0.0;  // D (or D_w), same unit as the pressures
+  double denominator = 0.0;  // D = P_centre - side_mean, same unit as the pressures
 };
 
 ProbeCoefficients ComputeCoefficients(CoefficientDefinition definition, const HolePressures& p);
@@ -53,7 +66,7 @@ struct TotalStatic {
   double static_ = 0.0; // Ps
 };
 
-// Inverts the Cp_total / Cp_static definitions.
+// Inverts the Cp_total / Cp_static definitions (for either denominator).
 inline TotalStatic ReconstructTotalStatic(const ProbeCoefficients& c, double centre, double cp_total,
                                           double cp_static) {
   return TotalStatic{centre - cp_total * c.denominator, c.side_mean - cp_static * c.denominator};

@@ -39,9 +39,11 @@ class LocalSurface {
   static Result<LocalSurface> Build(const SurfaceSamples& samples, const InputScaling& scaling,
                                     const LocalSurfaceOptions& options);
   // Rebuild from stored points and settings (calibration file); no selection is run.
+  // `loo_rmse` (optional, one per output) is kept for reports only.
   static Result<LocalSurface> FromPoints(std::vector<double> x, std::vector<double> y,
                                          Eigen::MatrixXd values, const InputScaling& scaling,
-                                         std::vector<LocalFitSetting> settings);
+                                         std::vector<LocalFitSetting> settings,
+                                         std::vector<double> loo_rmse = {});
 
   // All outputs at (x, y) in unscaled coefficient space; out has outputs() entries.
   void Evaluate(double x, double y, std::span<double> out) const;
