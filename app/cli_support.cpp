@@ -4,8 +4,8 @@
 #include <QDateTime>
 #include <QFile>
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #include "probecal/core/delimited_text.hpp"
 
@@ -19,9 +19,11 @@ int Fail(std::string_view command, const Error& error, int exit_code) {
     case ErrorCode::kParse:
     case ErrorCode::kInvalidArgument:
     case ErrorCode::kUnsupported:
-    case ErrorCode::kIo: return kExitBadInput;
+    case ErrorCode::kIo:
+      return kExitBadInput;
     case ErrorCode::kNumerical:
-    case ErrorCode::kCancelled: break;
+    case ErrorCode::kCancelled:
+      break;
   }
   return kExitFailure;
 }
@@ -48,8 +50,9 @@ bool ParseOrExplain(QCommandLineParser& parser, const QStringList& arguments, in
     return false;
   }
   if (!parser.positionalArguments().isEmpty()) {
-    exit_code = FailUsage(command.toStdString(),
-                          QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments()[0]));
+    exit_code =
+        FailUsage(command.toStdString(),
+                  QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments()[0]));
     return false;
   }
   return true;
@@ -119,7 +122,8 @@ Result<std::vector<double>> ParseNumberList(const QString& text, const char* wha
     }
     out.push_back(*v);
   }
-  if (out.empty()) return MakeError(ErrorCode::kInvalidArgument, std::string(what) + ": empty list");
+  if (out.empty())
+    return MakeError(ErrorCode::kInvalidArgument, std::string(what) + ": empty list");
   return out;
 }
 

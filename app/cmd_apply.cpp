@@ -19,9 +19,9 @@ Result<std::optional<double>> OptionalNumber(const QCommandLineParser& p, const 
   if (!p.isSet(name)) return std::optional<double>{};
   const auto v = text::ParseDouble(p.value(name).toStdString());
   if (!v || !std::isfinite(*v)) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "--" + name.toStdString() + ": '" + p.value(name).toStdString() +
-                         "' is not a number");
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        "--" + name.toStdString() + ": '" + p.value(name).toStdString() + "' is not a number");
   }
   return std::optional<double>(*v);
 }
@@ -39,7 +39,8 @@ int RunApply(const QStringList& arguments) {
   parser.addOption({QStringLiteral("input"), QStringLiteral("Pressure table (CSV)."),
                     QStringLiteral("PRESSURES.csv")});
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
-                    QStringLiteral("Output table (CSV)."), QStringLiteral("OUT.csv")});
+                    QStringLiteral("Output table (CSV)."),
+                    QStringLiteral("OUT.csv")});
   parser.addOption({QStringLiteral("reference-pressure-pa"),
                     QStringLiteral("Absolute pressure of the transducer reference when the input "
                                    "has no Pref column."),
@@ -79,19 +80,19 @@ int RunApply(const QStringList& arguments) {
   if (!table) return Fail("apply", table.error());
   const ProbeCalibration& cal = doc->calibration;
   ApplySummary summary;
-  auto flow = ApplyCalibration(cal, calibration::SeriesFor(*table, cal.probe.ports), options,
-                               &summary);
+  auto flow =
+      ApplyCalibration(cal, calibration::SeriesFor(*table, cal.probe.ports), options, &summary);
   if (!flow) return Fail("apply", flow.error());
-  if (auto ok = WriteFileAtomically(out_path.toStdString(),
-                                    calibration::FormatFlowTable(*table, *flow));
+  if (auto ok =
+          WriteFileAtomically(out_path.toStdString(), calibration::FormatFlowTable(*table, *flow));
       !ok) {
     return Fail("apply", ok.error(), kExitFailure);
   }
   std::fprintf(stderr,
                "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
                "calibrated cone, %zu outside calibrated speeds, %zu unresolved)\n",
-               summary.samples, qPrintable(out_path), summary.low_denominator,
-               summary.outside_cone, summary.outside_speed, summary.invalid);
+               summary.samples, qPrintable(out_path), summary.low_denominator, summary.outside_cone,
+               summary.outside_speed, summary.invalid);
   return kExitOk;
 }
 

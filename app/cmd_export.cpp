@@ -22,9 +22,11 @@ int RunPcfExport(const QStringList& arguments) {
   parser.addOption({QStringLiteral("pcf"), QStringLiteral("PCF file."), QStringLiteral("FILE")});
   parser.addOption({QStringLiteral("points"), QStringLiteral("Which points."),
                     QStringLiteral("validation|calibration"), QStringLiteral("validation")});
-  parser.addOption({QStringLiteral("max-cone"), QStringLiteral("Only points up to this cone angle."),
-                    QStringLiteral("deg"), QStringLiteral("20.5")});
-  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")}, QStringLiteral("Output CSV."),
+  parser.addOption({QStringLiteral("max-cone"),
+                    QStringLiteral("Only points up to this cone angle."), QStringLiteral("deg"),
+                    QStringLiteral("20.5")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("Output CSV."),
                     QStringLiteral("OUT.csv")});
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
@@ -65,13 +67,14 @@ int RunPcfExport(const QStringList& arguments) {
       out += "," + FormatNumber(v);
     }
     for (const auto* hole : by_hole) out += "," + FormatNumber((*hole)[i]);
-    out += "," + FormatNumber(pts.reference_abs[i]) + "," + FormatNumber(pts.temperature_k[i]) + "\n";
+    out +=
+        "," + FormatNumber(pts.reference_abs[i]) + "," + FormatNumber(pts.temperature_k[i]) + "\n";
   }
   if (auto ok = WriteFileAtomically(out_path.toStdString(), out); !ok) {
     return Fail("pcf-export", ok.error(), kExitFailure);
   }
-  std::fprintf(stderr, "probecal pcf-export: %zu %s points -> %s\n", pts.size(),
-               qPrintable(which), qPrintable(out_path));
+  std::fprintf(stderr, "probecal pcf-export: %zu %s points -> %s\n", pts.size(), qPrintable(which),
+               qPrintable(out_path));
   return kExitOk;
 }
 

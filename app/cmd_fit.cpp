@@ -74,7 +74,8 @@ int RunFit(const QStringList& arguments) {
   parser.addOption({QStringLiteral("tip-diameter-mm"),
                     QStringLiteral("Probe tip diameter (enables Reynolds numbers)."),
                     QStringLiteral("mm")});
-  parser.addOption({QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
+  parser.addOption(
+      {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
   AddFitOptions(parser);
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
@@ -109,7 +110,8 @@ int RunFit(const QStringList& arguments) {
   if (parser.isSet(QStringLiteral("tip-diameter-mm"))) {
     bool ok = false;
     const double mm = parser.value(QStringLiteral("tip-diameter-mm")).toDouble(&ok);
-    if (!ok || !(mm > 0.0)) return FailUsage("fit", QStringLiteral("--tip-diameter-mm must be > 0"));
+    if (!ok || !(mm > 0.0))
+      return FailUsage("fit", QStringLiteral("--tip-diameter-mm must be > 0"));
     probe.tip.diameter_m = mm * 1e-3;
   }
   auto fit = calibration::FitProbeCalibration(
@@ -117,9 +119,8 @@ int RunFit(const QStringList& arguments) {
   if (!fit) return Fail("fit", fit.error());
 
   // A calibration that misses its acceptance gate is reported but never written.
-  const std::string out_path = fit->gate.passed
-                                   ? parser.value(QStringLiteral("output")).toStdString()
-                                   : std::string();
+  const std::string out_path =
+      fit->gate.passed ? parser.value(QStringLiteral("output")).toStdString() : std::string();
   if (!out_path.empty()) {
     const auto doc = calibration::MakeDocument(*fit, MakeProvenance(sources, arguments));
     if (auto ok = WriteFileAtomically(out_path, calibration::WriteCalibrationJson(doc)); !ok) {

@@ -66,10 +66,12 @@ void PrintTable(const calibration::Survey& s, const calibration::SurveyLimits& l
                 Fixed(100 * r.q_rel.rmse, 3).c_str());
   }
   const auto& m = s.summary;
-  std::printf("%zu %s\n", m.files, multi ? "probes (multi-speed, judged at the test Mach)" : "files");
+  std::printf("%zu %s\n", m.files,
+              multi ? "probes (multi-speed, judged at the test Mach)" : "files");
   std::printf("median RMSE  alpha %s deg  beta %s deg  q %s %%   (limits %s deg, %s %%)\n",
               Fixed(m.median_alpha_rmse, 4).c_str(), Fixed(m.median_beta_rmse, 4).c_str(),
-              Fixed(100 * m.median_q_rel_rmse, 3).c_str(), Fixed(l.median_angle_rmse_deg, 3).c_str(),
+              Fixed(100 * m.median_q_rel_rmse, 3).c_str(),
+              Fixed(l.median_angle_rmse_deg, 3).c_str(),
               Fixed(100 * l.median_q_rel_rmse, 3).c_str());
   if (!multi) {
     std::printf("files with RMSE <= %s deg  alpha %zu  beta %zu   (need %s of %zu)\n",
@@ -91,29 +93,34 @@ int RunSurvey(const QStringList& arguments) {
   parser.setApplicationDescription(
       QStringLiteral("Fit and validate every PCF file below a folder and judge the fleet against "
                      "limits (exit code 3 when missed)."));
-  parser.addOption({QStringLiteral("pcf-dir"), QStringLiteral("Folder searched recursively for "
-                                                              "*.csv / *.pcf."),
+  parser.addOption({QStringLiteral("pcf-dir"),
+                    QStringLiteral("Folder searched recursively for "
+                                   "*.csv / *.pcf."),
                     QStringLiteral("DIR")});
-  parser.addOption({QStringLiteral("train-mach"),
-                    QStringLiteral("Multi-speed mode: nominal Mach numbers to fit, e.g. 0.10,0.20."),
-                    QStringLiteral("list")});
+  parser.addOption(
+      {QStringLiteral("train-mach"),
+       QStringLiteral("Multi-speed mode: nominal Mach numbers to fit, e.g. 0.10,0.20."),
+       QStringLiteral("list")});
   parser.addOption({QStringLiteral("test-mach"),
                     QStringLiteral("Multi-speed mode: nominal Mach judged, e.g. 0.15."),
                     QStringLiteral("M")});
-  parser.addOption({QStringLiteral("median-angle-limit"), QStringLiteral("Median angle RMSE limit."),
-                    QStringLiteral("deg"), QStringLiteral("0.035")});
+  parser.addOption({QStringLiteral("median-angle-limit"),
+                    QStringLiteral("Median angle RMSE limit."), QStringLiteral("deg"),
+                    QStringLiteral("0.035")});
   parser.addOption({QStringLiteral("quantile-angle-limit"),
                     QStringLiteral("Angle RMSE limit met by 95 % of files."), QStringLiteral("deg"),
                     QStringLiteral("0.12")});
-  parser.addOption({QStringLiteral("max-angle-limit"), QStringLiteral("Worst-file angle RMSE limit."),
-                    QStringLiteral("deg"), QStringLiteral("0.25")});
+  parser.addOption({QStringLiteral("max-angle-limit"),
+                    QStringLiteral("Worst-file angle RMSE limit."), QStringLiteral("deg"),
+                    QStringLiteral("0.25")});
   parser.addOption({QStringLiteral("median-q-limit"),
                     QStringLiteral("Median q RMSE limit (fraction)."), QStringLiteral("fraction"),
                     QStringLiteral("0.0035")});
   parser.addOption({QStringLiteral("max-q-limit"), QStringLiteral("Worst-file q RMSE limit."),
                     QStringLiteral("fraction"), QStringLiteral("0.007")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print JSON instead of the table.")});
-  parser.addOption({QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
+  parser.addOption(
+      {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
   AddFitOptions(parser);
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
@@ -136,7 +143,8 @@ int RunSurvey(const QStringList& arguments) {
   auto files = calibration::FindPcfFiles(parser.value(QStringLiteral("pcf-dir")).toStdString());
   if (!files) return Fail("survey", files.error());
   const auto progress = StderrProgress(parser.isSet(QStringLiteral("progress")));
-  const bool multi = parser.isSet(QStringLiteral("train-mach")) || parser.isSet(QStringLiteral("test-mach"));
+  const bool multi =
+      parser.isSet(QStringLiteral("train-mach")) || parser.isSet(QStringLiteral("test-mach"));
   Result<calibration::Survey> survey;
   if (multi) {
     if (!parser.isSet(QStringLiteral("train-mach")) || !parser.isSet(QStringLiteral("test-mach"))) {
@@ -148,7 +156,8 @@ int RunSurvey(const QStringList& arguments) {
     if (!test || test->size() != 1) {
       return FailUsage("survey", QStringLiteral("--test-mach takes one number"));
     }
-    survey = calibration::SurveyMultiSpeed(*files, *train, test->front(), *options, limits, progress);
+    survey =
+        calibration::SurveyMultiSpeed(*files, *train, test->front(), *options, limits, progress);
   } else {
     survey = calibration::SurveyFiles(*files, *options, limits, progress);
   }

@@ -18,9 +18,9 @@ const QString kMinDenominator = QStringLiteral("min-denominator");
 Result<double> Number(const QCommandLineParser& p, const QString& name) {
   const auto v = text::ParseDouble(p.value(name).toStdString());
   if (!v) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "--" + name.toStdString() + ": '" + p.value(name).toStdString() +
-                         "' is not a number");
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        "--" + name.toStdString() + ": '" + p.value(name).toStdString() + "' is not a number");
   }
   return *v;
 }
@@ -28,11 +28,13 @@ Result<double> Number(const QCommandLineParser& p, const QString& name) {
 }  // namespace
 
 void AddFitOptions(QCommandLineParser& parser) {
-  parser.addOption({kMethod, QStringLiteral("Surface method: poly (global polynomials) or local "
-                                            "(local weighted least squares)."),
+  parser.addOption({kMethod,
+                    QStringLiteral("Surface method: poly (global polynomials) or local "
+                                   "(local weighted least squares)."),
                     QStringLiteral("poly|local"), QStringLiteral("poly")});
-  parser.addOption({kOrder, QStringLiteral("Polynomial order 1-8 (poly) or local degree 1-3; auto "
-                                           "chooses per output by cross-validation."),
+  parser.addOption({kOrder,
+                    QStringLiteral("Polynomial order 1-8 (poly) or local degree 1-3; auto "
+                                   "chooses per output by cross-validation."),
                     QStringLiteral("auto|N"), QStringLiteral("auto")});
   parser.addOption({kCoefficients, QStringLiteral("Coefficient definition."),
                     QStringLiteral("treaster-yocum|wide"), QStringLiteral("treaster-yocum")});

@@ -3,8 +3,8 @@
 #include <limits>
 #include <memory>
 
-#include "probecal/core/file_io.hpp"
 #include "json_support.hpp"
+#include "probecal/core/file_io.hpp"
 #include "report_json.hpp"
 
 namespace probecal::calibration {
@@ -22,8 +22,11 @@ constexpr std::string_view kBasis = "legendre-total-degree";
 json OptionalToJson(const std::optional<double>& v) { return v ? Num(*v) : json(nullptr); }
 
 json ProbeToJson(const ProbeDescription& p) {
-  json ports = {{"centre", p.ports.centre}, {"right", p.ports.right}, {"left", p.ports.left},
-                {"down", p.ports.down},     {"up", p.ports.up}};
+  json ports = {{"centre", p.ports.centre},
+                {"right", p.ports.right},
+                {"left", p.ports.left},
+                {"down", p.ports.down},
+                {"up", p.ports.up}};
   ports["body_static"] = p.ports.body_static ? json(*p.ports.body_static) : json(nullptr);
   return json{{"serial", p.serial},
               {"model", p.model},
@@ -133,9 +136,8 @@ Result<ProbeDescription> ProbeFromJson(const Reader& rd, const json& j) {
   }
   if (j.contains("tip")) {
     const json& t = j["tip"];
-    if (auto shape = ParseTipShape(rd.OptionalString(t, "shape").empty()
-                                       ? "unknown"
-                                       : rd.OptionalString(t, "shape"))) {
+    if (auto shape = ParseTipShape(
+            rd.OptionalString(t, "shape").empty() ? "unknown" : rd.OptionalString(t, "shape"))) {
       p.tip.shape = *shape;
     } else {
       return rd.Fail("probe.tip.shape", shape.error().message);
@@ -151,14 +153,15 @@ Result<ProbeDescription> ProbeFromJson(const Reader& rd, const json& j) {
   return p;
 }
 
-Result<FlowConditions> ConditionsFromJson(const Reader& rd, const json& j, const std::string& path) {
+Result<FlowConditions> ConditionsFromJson(const Reader& rd, const json& j,
+                                          const std::string& path) {
   FlowConditions c;
-  for (auto [slot, key] : {std::pair{&c.mach, "mach"}, std::pair{&c.mach_nominal, "mach_nominal"},
-                           std::pair{&c.dynamic_pressure_pa, "dynamic_pressure_pa"},
-                           std::pair{&c.static_pressure_pa, "static_pressure_pa"},
-                           std::pair{&c.temperature_k, "temperature_k"},
-                           std::pair{&c.density_kg_m3, "density_kg_m3"},
-                           std::pair{&c.speed_m_s, "speed_m_s"}, std::pair{&c.reynolds, "reynolds"}}) {
+  for (auto [slot, key] :
+       {std::pair{&c.mach, "mach"}, std::pair{&c.mach_nominal, "mach_nominal"},
+        std::pair{&c.dynamic_pressure_pa, "dynamic_pressure_pa"},
+        std::pair{&c.static_pressure_pa, "static_pressure_pa"},
+        std::pair{&c.temperature_k, "temperature_k"}, std::pair{&c.density_kg_m3, "density_kg_m3"},
+        std::pair{&c.speed_m_s, "speed_m_s"}, std::pair{&c.reynolds, "reynolds"}}) {
     auto v = rd.Number(j, path, key);
     if (!v) return std::unexpected(v.error());
     *slot = *v;
@@ -174,7 +177,8 @@ Result<InputScaling> ScalingFromJson(const Reader& rd, const json& j, const std:
   auto half = rd.Numbers(j, path, "input_half_range");
   if (!centre) return std::unexpected(centre.error());
   if (!half) return std::unexpected(half.error());
-  if (centre->size() != 2 || half->size() != 2) return rd.Fail(path, "input scaling needs 2 values");
+  if (centre->size() != 2 || half->size() != 2)
+    return rd.Fail(path, "input scaling needs 2 values");
   InputScaling s;
   s.centre = {(*centre)[0], (*centre)[1]};
   s.half_range = {(*half)[0], (*half)[1]};
@@ -271,8 +275,10 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
     const std::string name(OutputName(k));
     auto col = rd.Numbers(**points, lp + ".points", name.c_str());
     if (!col) return std::unexpected(col.error());
-    if (col->size() != x->size()) return rd.Fail(lp + ".points." + name, "length differs from cp_yaw");
-    for (std::size_t r = 0; r < col->size(); ++r) values(static_cast<Eigen::Index>(r), k) = (*col)[r];
+    if (col->size() != x->size())
+      return rd.Fail(lp + ".points." + name, "length differs from cp_yaw");
+    for (std::size_t r = 0; r < col->size(); ++r)
+      values(static_cast<Eigen::Index>(r), k) = (*col)[r];
     auto sj = rd.Member(**settings, lp + ".settings", name.c_str());
     if (!sj) return std::unexpected(sj.error());
     auto nb = rd.Integer(**sj, lp + ".settings." + name, "neighbours");
@@ -318,24 +324,24 @@ std::string WriteCalibrationJson(const CalibrationDocument& d) {
   }
   json reports = json::array();
   for (const auto& r : d.speed_reports) reports.push_back(report_json::SpeedReportToJson(r));
-  json doc = {{"schema", kCalibrationSchema},
-              {"schema_version", kCalibrationSchemaVersion},
-              {"probe", ProbeToJson(c.probe)},
-              {"coefficients", std::string(ToString(c.coefficients))},
-              {"angle_convention", kAngleConvention},
-              {"min_denominator_fraction", c.min_denominator_fraction},
-              {"cone_margin_deg", c.cone_margin_deg},
-              {"speed_variable", std::string(ToString(c.speed_variable))},
-              {"speeds", speeds},
-              {"validation", d.validation ? report_json::ValidationToJson(*d.validation)
-                                          : json(nullptr)},
-              {"speed_reports", reports},
-              {"warnings", d.warnings},
-              {"provenance",
-               {{"software", d.provenance.software},
-                {"created_utc", d.provenance.created_utc},
-                {"command", d.provenance.command},
-                {"sources", sources}}}};
+  json doc = {
+      {"schema", kCalibrationSchema},
+      {"schema_version", kCalibrationSchemaVersion},
+      {"probe", ProbeToJson(c.probe)},
+      {"coefficients", std::string(ToString(c.coefficients))},
+      {"angle_convention", kAngleConvention},
+      {"min_denominator_fraction", c.min_denominator_fraction},
+      {"cone_margin_deg", c.cone_margin_deg},
+      {"speed_variable", std::string(ToString(c.speed_variable))},
+      {"speeds", speeds},
+      {"validation", d.validation ? report_json::ValidationToJson(*d.validation) : json(nullptr)},
+      {"speed_reports", reports},
+      {"warnings", d.warnings},
+      {"provenance",
+       {{"software", d.provenance.software},
+        {"created_utc", d.provenance.created_utc},
+        {"command", d.provenance.command},
+        {"sources", sources}}}};
   return doc.dump(1) + "\n";
 }
 
@@ -412,7 +418,8 @@ Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::st
     if (pj.contains("sources") && pj["sources"].is_array()) {
       for (const json& f : pj["sources"]) {
         SourceFile sf{rd.OptionalString(f, "path"), rd.OptionalString(f, "sha256"), 0};
-        if (f.contains("bytes") && f["bytes"].is_number_unsigned()) sf.bytes = f["bytes"].get<std::uint64_t>();
+        if (f.contains("bytes") && f["bytes"].is_number_unsigned())
+          sf.bytes = f["bytes"].get<std::uint64_t>();
         d.provenance.sources.push_back(sf);
       }
     }

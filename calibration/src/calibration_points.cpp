@@ -50,8 +50,8 @@ CalibrationPoints CalibrationPoints::WithMaxCone(double max_cone_deg) const {
 CalibrationPoints PointsFromPcf(const std::vector<PcfPoint>& points, const PortMap& ports) {
   CalibrationPoints out;
   for (const PcfPoint& p : points) {
-    const FlowAngles a = FlowAnglesFromConeRoll(
-        ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
+    const FlowAngles a =
+        FlowAnglesFromConeRoll(ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
     out.alpha_deg.push_back(units::RadToDeg(a.alpha_rad));
     out.beta_deg.push_back(units::RadToDeg(a.beta_rad));
     out.cone_deg.push_back(p.cone_deg);

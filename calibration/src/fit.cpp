@@ -147,11 +147,11 @@ FlowConditions ConditionsFromPoints(const CalibrationPoints& pts, double mach_no
   c.static_pressure_pa = Mean(p_static);
   c.temperature_k = Mean(pts.temperature_k);
   c.relative_humidity_pct = Mean(pts.relative_humidity);
-  c.density_kg_m3 = atmosphere::MoistAirDensity(c.static_pressure_pa, c.temperature_k,
-                                                c.relative_humidity_pct);
+  c.density_kg_m3 =
+      atmosphere::MoistAirDensity(c.static_pressure_pa, c.temperature_k, c.relative_humidity_pct);
   c.mach = atmosphere::MachFromDynamicPressure(c.dynamic_pressure_pa, c.static_pressure_pa);
-  c.speed_m_s = atmosphere::AirspeedFromDynamicPressure(c.dynamic_pressure_pa,
-                                                        c.static_pressure_pa, c.density_kg_m3);
+  c.speed_m_s = atmosphere::AirspeedFromDynamicPressure(c.dynamic_pressure_pa, c.static_pressure_pa,
+                                                        c.density_kg_m3);
   if (probe.tip.diameter_m) {
     c.reynolds = atmosphere::ReynoldsNumber(c.density_kg_m3, c.speed_m_s, *probe.tip.diameter_m,
                                             c.temperature_k);
@@ -193,9 +193,8 @@ Result<FitResult> FitProbeCalibration(const ProbeDescription& probe,
   // Keep each speed's data next to its calibration while sorting.
   std::vector<std::size_t> order(speeds.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::ranges::stable_sort(order, {}, [&](std::size_t k) {
-    return cal.SpeedValue(cal.speeds[k].conditions);
-  });
+  std::ranges::stable_sort(order, {},
+                           [&](std::size_t k) { return cal.SpeedValue(cal.speeds[k].conditions); });
   std::vector<SpeedCalibration> sorted;
   for (std::size_t k : order) sorted.push_back(cal.speeds[k]);
   cal.speeds = std::move(sorted);

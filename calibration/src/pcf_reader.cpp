@@ -72,9 +72,9 @@ Result<Columns> MapColumns(const text::Line& line, int ports, const std::string&
     if (col >= 0) return {};
     return MakeParseError(src, line.number, std::string("missing column ") + name);
   };
-  for (auto [col, name] : {std::pair{c.cone, "Theta"}, std::pair{c.roll, "Phi"},
-                           std::pair{c.total, "Pt"}, std::pair{c.static_abs, "Ps"},
-                           std::pair{c.temperature, "Ts"}}) {
+  for (auto [col, name] :
+       {std::pair{c.cone, "Theta"}, std::pair{c.roll, "Phi"}, std::pair{c.total, "Pt"},
+        std::pair{c.static_abs, "Ps"}, std::pair{c.temperature, "Ts"}}) {
     if (auto ok = need(col, name); !ok) return std::unexpected(ok.error());
   }
   for (int k = 0; k < ports; ++k) {
@@ -112,14 +112,22 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
       return {};
     };
     Status ok;
-    if (key == "NHL") ok = as_int(nhl);
-    else if (key == "CalPts") ok = as_int(cal_pts);
-    else if (key == "TstPts") ok = as_int(tst_pts);
-    else if (key == "NP") ok = as_int(f.ports);
-    else if (key == "Serial") f.serial = value;
-    else if (key == "Date") f.date = value;
-    else if (key == "Facility") f.facility = value;
-    else if (key == "PortNumbering") f.port_numbering = value;
+    if (key == "NHL")
+      ok = as_int(nhl);
+    else if (key == "CalPts")
+      ok = as_int(cal_pts);
+    else if (key == "TstPts")
+      ok = as_int(tst_pts);
+    else if (key == "NP")
+      ok = as_int(f.ports);
+    else if (key == "Serial")
+      f.serial = value;
+    else if (key == "Date")
+      f.date = value;
+    else if (key == "Facility")
+      f.facility = value;
+    else if (key == "PortNumbering")
+      f.port_numbering = value;
     else if (key == "Mach") {
       auto m = text::ParseDouble(value);
       if (!m || !(*m >= 0.0 && *m < 1.0)) {
@@ -148,7 +156,8 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
   const Columns& c = *columns;
   ++i;
 
-  const std::size_t expected = static_cast<std::size_t>(cal_pts) + static_cast<std::size_t>(tst_pts);
+  const std::size_t expected =
+      static_cast<std::size_t>(cal_pts) + static_cast<std::size_t>(tst_pts);
   std::vector<PcfPoint> points;
   points.reserve(expected);
   for (; i < lines.size(); ++i) {
@@ -164,9 +173,9 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
     for (std::size_t k = 0; k < fields.size(); ++k) {
       auto d = text::ParseDouble(fields[k]);
       if (!d || !std::isfinite(*d)) {
-        return MakeParseError(src, lines[i].number,
-                              "field " + std::to_string(k + 1) + " '" + fields[k] +
-                                  "' is not a finite number");
+        return MakeParseError(
+            src, lines[i].number,
+            "field " + std::to_string(k + 1) + " '" + fields[k] + "' is not a finite number");
       }
       v[k] = *d;
     }

@@ -33,8 +33,8 @@ Result<ColumnRole> Classify(const std::string& field, const std::string& src, st
   r.header = field;
   auto pressure_unit = [&]() -> Status {
     if (h.unit.empty()) {
-      return MakeParseError(src, line, "column '" + field + "' needs a pressure unit, e.g. " +
-                                           h.name + "[Pa]");
+      return MakeParseError(
+          src, line, "column '" + field + "' needs a pressure unit, e.g. " + h.name + "[Pa]");
     }
     auto u = units::ParsePressureUnit(h.unit);
     if (!u) return MakeParseError(src, line, "column '" + field + "': " + u.error().message);
@@ -86,8 +86,8 @@ Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_vie
     if (!r) return std::unexpected(r.error());
     if (r->kind == ColumnRole::kHole) {
       if (have_hole[r->hole]) {
-        return MakeParseError(src, header.number, "column P" + std::to_string(r->hole + 1) +
-                                                      " appears twice");
+        return MakeParseError(src, header.number,
+                              "column P" + std::to_string(r->hole + 1) + " appears twice");
       }
       have_hole[r->hole] = true;
     }
@@ -127,16 +127,25 @@ Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_vie
       }
       const auto v = text::ParseDouble(fields[c]);
       if (!v || !std::isfinite(*v)) {
-        return MakeParseError(src, lines[i].number,
-                              "column '" + r.header + "': '" + fields[c] +
-                                  "' is not a finite number");
+        return MakeParseError(
+            src, lines[i].number,
+            "column '" + r.header + "': '" + fields[c] + "' is not a finite number");
       }
       switch (r.kind) {
-        case ColumnRole::kHole: t.hole_pa[r.hole].push_back(*v * r.scale); break;
-        case ColumnRole::kReference: t.reference_abs_pa.push_back(*v * r.scale); break;
-        case ColumnRole::kTemperature: t.temperature_k.push_back(units::ToKelvin(*v, r.t_unit)); break;
-        case ColumnRole::kHumidity: t.relative_humidity.push_back(*v); break;
-        case ColumnRole::kPassThrough: break;
+        case ColumnRole::kHole:
+          t.hole_pa[r.hole].push_back(*v * r.scale);
+          break;
+        case ColumnRole::kReference:
+          t.reference_abs_pa.push_back(*v * r.scale);
+          break;
+        case ColumnRole::kTemperature:
+          t.temperature_k.push_back(units::ToKelvin(*v, r.t_unit));
+          break;
+        case ColumnRole::kHumidity:
+          t.relative_humidity.push_back(*v);
+          break;
+        case ColumnRole::kPassThrough:
+          break;
       }
     }
     ++t.rows;

@@ -6,8 +6,12 @@ using json_support::Num;
 using nlohmann::json;
 
 json StatsToJson(const ErrorStats& s) {
-  return json{{"n", s.n},         {"invalid", s.invalid},    {"rmse", Num(s.rmse)},
-              {"max", Num(s.max_abs)}, {"p95", Num(s.p95_abs)}, {"bias", Num(s.bias)}};
+  return json{{"n", s.n},
+              {"invalid", s.invalid},
+              {"rmse", Num(s.rmse)},
+              {"max", Num(s.max_abs)},
+              {"p95", Num(s.p95_abs)},
+              {"bias", Num(s.bias)}};
 }
 
 json ValidationToJson(const ValidationReport& r) {
@@ -71,8 +75,8 @@ Result<ValidationReport> ValidationFromJson(const json_support::Reader& rd, cons
   auto n = rd.Integer(j, path, "n_points");
   if (!n) return std::unexpected(n.error());
   r.n_points = static_cast<std::size_t>(std::max(*n, 0));
-  for (auto [member, key] : {std::pair{&r.alpha_deg, "alpha_deg"}, std::pair{&r.beta_deg, "beta_deg"},
-                             std::pair{&r.q_rel, "q_rel"}}) {
+  for (auto [member, key] : {std::pair{&r.alpha_deg, "alpha_deg"},
+                             std::pair{&r.beta_deg, "beta_deg"}, std::pair{&r.q_rel, "q_rel"}}) {
     auto m = rd.Member(j, path, key);
     if (!m) return std::unexpected(m.error());
     auto s = StatsFromJson(rd, **m, path + "." + key);
@@ -131,7 +135,8 @@ Result<SpeedFitReport> SpeedReportFromJson(const json_support::Reader& rd, const
     if (!o) return std::unexpected(o.error());
     r.orders[k] = *o;
   }
-  if (j.contains("low_denominator_fit_points") && j["low_denominator_fit_points"].is_number_unsigned()) {
+  if (j.contains("low_denominator_fit_points") &&
+      j["low_denominator_fit_points"].is_number_unsigned()) {
     r.low_denominator_fit_points = j["low_denominator_fit_points"].get<std::size_t>();
   }
   auto v = ValidationFromJson(rd, **val, path + ".validation");

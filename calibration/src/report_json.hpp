@@ -4,9 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_support.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/core/validation.hpp"
-#include "json_support.hpp"
 
 namespace probecal::calibration::report_json {
 
@@ -17,8 +17,8 @@ nlohmann::json OrdersToJson(const std::array<int, kSurfaceOutputCount>& orders);
 
 Result<ErrorStats> StatsFromJson(const json_support::Reader& rd, const nlohmann::json& j,
                                  const std::string& path);
-Result<ValidationReport> ValidationFromJson(const json_support::Reader& rd,
-                                            const nlohmann::json& j, const std::string& path);
+Result<ValidationReport> ValidationFromJson(const json_support::Reader& rd, const nlohmann::json& j,
+                                            const std::string& path);
 Result<SpeedFitReport> SpeedReportFromJson(const json_support::Reader& rd, const nlohmann::json& j,
                                            const std::string& path);
 

@@ -88,20 +88,20 @@ SurveySummary Summarise(const std::vector<SurveyRow>& rows, const SurveyLimits& 
        "median q RMSE " + Fixed(100 * s.median_q_rel_rmse, 3) + " % > " +
            Fixed(100 * l.median_q_rel_rmse, 3) + " %");
   if (median_only) return s;
-  const auto need = static_cast<std::size_t>(std::ceil(l.quantile * static_cast<double>(s.files) - 1e-9));
+  const auto need =
+      static_cast<std::size_t>(std::ceil(l.quantile * static_cast<double>(s.files) - 1e-9));
   for (auto [count, name] : {std::pair{s.alpha_within_quantile_limit, "alpha"},
                              std::pair{s.beta_within_quantile_limit, "beta"}}) {
     fail(count >= need, std::string(name) + " RMSE <= " + Fixed(l.quantile_angle_rmse_deg, 3) +
                             " deg in " + std::to_string(count) + " files, need " +
                             std::to_string(need));
   }
-  fail(s.max_alpha_rmse <= l.max_angle_rmse_deg,
-       "worst alpha RMSE " + Fixed(s.max_alpha_rmse, 4) + " deg > " + Fixed(l.max_angle_rmse_deg, 3));
+  fail(s.max_alpha_rmse <= l.max_angle_rmse_deg, "worst alpha RMSE " + Fixed(s.max_alpha_rmse, 4) +
+                                                     " deg > " + Fixed(l.max_angle_rmse_deg, 3));
   fail(s.max_beta_rmse <= l.max_angle_rmse_deg,
        "worst beta RMSE " + Fixed(s.max_beta_rmse, 4) + " deg > " + Fixed(l.max_angle_rmse_deg, 3));
-  fail(s.max_q_rel_rmse <= l.max_q_rel_rmse,
-       "worst q RMSE " + Fixed(100 * s.max_q_rel_rmse, 3) + " % > " +
-           Fixed(100 * l.max_q_rel_rmse, 3) + " %");
+  fail(s.max_q_rel_rmse <= l.max_q_rel_rmse, "worst q RMSE " + Fixed(100 * s.max_q_rel_rmse, 3) +
+                                                 " % > " + Fixed(100 * l.max_q_rel_rmse, 3) + " %");
   return s;
 }
 
@@ -149,7 +149,8 @@ Result<Survey> SurveyMultiSpeed(const std::vector<std::filesystem::path>& files,
   Survey out;
   std::size_t done = 0;
   for (const auto& [serial, pcfs] : by_serial) {
-    if (!ReportProgress(progress, static_cast<double>(done++) / static_cast<double>(by_serial.size()),
+    if (!ReportProgress(progress,
+                        static_cast<double>(done++) / static_cast<double>(by_serial.size()),
                         serial)) {
       return MakeError(ErrorCode::kCancelled, "survey cancelled");
     }
@@ -157,16 +158,18 @@ Result<Survey> SurveyMultiSpeed(const std::vector<std::filesystem::path>& files,
     const PcfFile* test = nullptr;
     const ProbeDescription probe = ProbeFromPcf(pcfs.front());
     for (double m : train_mach) {
-      const auto it = std::ranges::find_if(pcfs, [&](const PcfFile& p) { return SameMach(p.mach_nominal, m); });
+      const auto it =
+          std::ranges::find_if(pcfs, [&](const PcfFile& p) { return SameMach(p.mach_nominal, m); });
       if (it != pcfs.end()) train.push_back(SpeedDataFromPcf(*it, probe.ports));
     }
-    const auto t = std::ranges::find_if(pcfs, [&](const PcfFile& p) { return SameMach(p.mach_nominal, test_mach); });
+    const auto t = std::ranges::find_if(
+        pcfs, [&](const PcfFile& p) { return SameMach(p.mach_nominal, test_mach); });
     if (t != pcfs.end()) test = &*t;
     if (train.size() != train_mach.size() || test == nullptr) continue;
     auto fit = FitProbeCalibration(probe, train, options);
     if (!fit) return std::unexpected(fit.error());
-    const CalibrationPoints val =
-        SpeedDataFromPcf(*test, probe.ports).validation.WithMaxCone(options.validation_max_cone_deg);
+    const CalibrationPoints val = SpeedDataFromPcf(*test, probe.ports)
+                                      .validation.WithMaxCone(options.validation_max_cone_deg);
     auto rep = ValidateCalibration(fit->calibration, val, options.bin_width_deg);
     if (!rep) return std::unexpected(rep.error());
     SurveyRow row;

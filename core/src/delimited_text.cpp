@@ -13,7 +13,8 @@ std::vector<Line> SplitLines(std::string_view bytes) {
   while (start < n) {
     std::size_t end = start;
     while (end < n && bytes[end] != '\n' && bytes[end] != '\r') ++end;
-    lines.push_back(Line{bytes.substr(start, end - start), number++, static_cast<std::int64_t>(start)});
+    lines.push_back(
+        Line{bytes.substr(start, end - start), number++, static_cast<std::int64_t>(start)});
     if (end < n && bytes[end] == '\r' && end + 1 < n && bytes[end + 1] == '\n') ++end;
     start = end + 1;
   }

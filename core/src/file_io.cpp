@@ -15,13 +15,13 @@ namespace probecal {
 Result<std::string> ReadFileBytes(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    return std::unexpected(Error{ErrorCode::kIo, "is a directory, not a file", path.string(), 0, -1});
+    return std::unexpected(
+        Error{ErrorCode::kIo, "is a directory, not a file", path.string(), 0, -1});
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    return std::unexpected(
-        Error{ErrorCode::kIo, std::string("cannot open: ") + std::strerror(errno), path.string(), 0,
-              -1});
+    return std::unexpected(Error{
+        ErrorCode::kIo, std::string("cannot open: ") + std::strerror(errno), path.string(), 0, -1});
   }
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -66,8 +66,8 @@ Status WriteFileAtomically(const std::filesystem::path& path, std::string_view b
   if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmpl.c_str());
-    return std::unexpected(Error{ErrorCode::kIo, std::string("rename failed: ") + std::strerror(err),
-                                 path.string(), 0, -1});
+    return std::unexpected(Error{
+        ErrorCode::kIo, std::string("rename failed: ") + std::strerror(err), path.string(), 0, -1});
   }
   return {};
 }

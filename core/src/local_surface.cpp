@@ -91,7 +91,8 @@ Status LocalSurfaceOptions::Validate() const {
     }
   }
   for (int k : neighbour_candidates) {
-    if (k < 3) return MakeError(ErrorCode::kInvalidArgument, "local method: neighbours must be >= 3");
+    if (k < 3)
+      return MakeError(ErrorCode::kInvalidArgument, "local method: neighbours must be >= 3");
   }
   if (!(min_points_per_term >= 1.0)) {
     return MakeError(ErrorCode::kInvalidArgument, "local method: min_points_per_term must be >= 1");
@@ -113,9 +114,9 @@ Result<LocalSurface> LocalSurface::FromPoints(std::vector<double> x, std::vector
     if (s.degree < 1 || s.degree > 3 || s.neighbours < LocalTerms(s.degree) ||
         s.neighbours > static_cast<int>(x.size())) {
       return MakeError(ErrorCode::kInvalidArgument,
-                       "local surface: setting (k=" + std::to_string(s.neighbours) +
-                           ", degree " + std::to_string(s.degree) + ") invalid for " +
-                           std::to_string(x.size()) + " points");
+                       "local surface: setting (k=" + std::to_string(s.neighbours) + ", degree " +
+                           std::to_string(s.degree) + ") invalid for " + std::to_string(x.size()) +
+                           " points");
     }
   }
   if (!loo_rmse.empty() && loo_rmse.size() != settings.size()) {
@@ -155,8 +156,8 @@ Result<LocalSurface> LocalSurface::Build(const SurfaceSamples& samples, const In
   const int n = static_cast<int>(samples.x.size());
   std::vector<LocalFitSetting> initial(m, LocalFitSetting{3, 1});
   if (n < 4) return MakeError(ErrorCode::kNumerical, "local surface: needs at least 4 points");
-  auto built = FromPoints({samples.x.begin(), samples.x.end()}, {samples.y.begin(), samples.y.end()},
-                          *samples.outputs, scaling, initial);
+  auto built = FromPoints({samples.x.begin(), samples.x.end()},
+                          {samples.y.begin(), samples.y.end()}, *samples.outputs, scaling, initial);
   if (!built) return built;
   LocalSurface s = std::move(*built);
 
@@ -264,7 +265,7 @@ void LocalSurface::Nearest(double xs, double ys, int k, int skip, std::vector<in
   best.clear();
   auto worst = [&] {
     return static_cast<int>(best.size()) < k ? std::numeric_limits<double>::infinity()
-                                              : best.back().first;
+                                             : best.back().first;
   };
   // Depth-first, near side first; a far side is visited only if its splitting plane is closer
   // than the current k-th neighbour.

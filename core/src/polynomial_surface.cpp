@@ -28,9 +28,9 @@ double PolynomialSurface::Evaluate(double x, double y) const {
 
 Status PolynomialSurface::Validate() const {
   if (order < 0 || order > kMaxSurfaceOrder) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "surface order " + std::to_string(order) + " outside 0.." +
-                         std::to_string(kMaxSurfaceOrder));
+    return MakeError(ErrorCode::kInvalidArgument, "surface order " + std::to_string(order) +
+                                                      " outside 0.." +
+                                                      std::to_string(kMaxSurfaceOrder));
   }
   if (static_cast<int>(coefficients.size()) != TermCount(order)) {
     return MakeError(ErrorCode::kInvalidArgument,

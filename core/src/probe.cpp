@@ -27,9 +27,9 @@ Status ProbeDescription::Validate() const {
   const int highest = hole_count + (ports.body_static ? 1 : 0);
   for (int h : holes) {
     if (h < 1 || h > highest) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "probe '" + serial + "': port number " + std::to_string(h) +
-                           " outside 1.." + std::to_string(highest));
+      return MakeError(ErrorCode::kInvalidArgument, "probe '" + serial + "': port number " +
+                                                        std::to_string(h) + " outside 1.." +
+                                                        std::to_string(highest));
     }
   }
   std::ranges::sort(holes);
@@ -42,7 +42,8 @@ Status ProbeDescription::Validate() const {
                      "probe '" + serial + "': body static port reuses a hole number");
   }
   if (tip.diameter_m && !(*tip.diameter_m > 0.0 && std::isfinite(*tip.diameter_m))) {
-    return MakeError(ErrorCode::kInvalidArgument, "probe '" + serial + "': tip diameter must be > 0");
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "probe '" + serial + "': tip diameter must be > 0");
   }
   for (const auto& angle : {tip.cone_half_angle_deg, tip.hole_angle_deg}) {
     if (angle && !(*angle > 0.0 && *angle < 90.0)) {
@@ -55,17 +56,21 @@ Status ProbeDescription::Validate() const {
 
 std::string_view ToString(TipShape shape) {
   switch (shape) {
-    case TipShape::kHemispherical: return "hemispherical";
-    case TipShape::kConical: return "conical";
-    case TipShape::kFaceted: return "faceted";
-    case TipShape::kUnknown: break;
+    case TipShape::kHemispherical:
+      return "hemispherical";
+    case TipShape::kConical:
+      return "conical";
+    case TipShape::kFaceted:
+      return "faceted";
+    case TipShape::kUnknown:
+      break;
   }
   return "unknown";
 }
 
 Result<TipShape> ParseTipShape(std::string_view text) {
-  for (TipShape s : {TipShape::kUnknown, TipShape::kHemispherical, TipShape::kConical,
-                     TipShape::kFaceted}) {
+  for (TipShape s :
+       {TipShape::kUnknown, TipShape::kHemispherical, TipShape::kConical, TipShape::kFaceted}) {
     if (ToString(s) == text) return s;
   }
   return MakeError(ErrorCode::kParse, "unknown tip shape '" + std::string(text) + "'");

@@ -25,9 +25,12 @@ Result<SurfaceMethod> ParseSurfaceMethod(std::string_view text) {
 
 std::string_view ToString(SpeedVariable variable) {
   switch (variable) {
-    case SpeedVariable::kReynolds: return "reynolds";
-    case SpeedVariable::kDynamicPressure: return "q";
-    case SpeedVariable::kMach: break;
+    case SpeedVariable::kReynolds:
+      return "reynolds";
+    case SpeedVariable::kDynamicPressure:
+      return "q";
+    case SpeedVariable::kMach:
+      break;
   }
   return "mach";
 }
@@ -65,8 +68,8 @@ Status SpeedCalibration::Validate() const {
     return MakeError(ErrorCode::kInvalidArgument, "local calibration has no point set");
   }
   const FlowConditions& c = conditions;
-  if (!(c.dynamic_pressure_pa > 0.0) || !(c.static_pressure_pa > 0.0) ||
-      !(c.temperature_k > 0.0) || !(c.density_kg_m3 > 0.0)) {
+  if (!(c.dynamic_pressure_pa > 0.0) || !(c.static_pressure_pa > 0.0) || !(c.temperature_k > 0.0) ||
+      !(c.density_kg_m3 > 0.0)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "calibration conditions need positive q, static pressure, temperature and "
                      "density");
@@ -79,9 +82,12 @@ Status SpeedCalibration::Validate() const {
 
 double ProbeCalibration::SpeedValue(const FlowConditions& c) const {
   switch (speed_variable) {
-    case SpeedVariable::kReynolds: return c.reynolds;
-    case SpeedVariable::kDynamicPressure: return c.dynamic_pressure_pa;
-    case SpeedVariable::kMach: break;
+    case SpeedVariable::kReynolds:
+      return c.reynolds;
+    case SpeedVariable::kDynamicPressure:
+      return c.dynamic_pressure_pa;
+    case SpeedVariable::kMach:
+      break;
   }
   return c.mach;
 }
@@ -103,15 +109,14 @@ Status ProbeCalibration::Validate() const {
     if (speeds.size() > 1) {
       const double s = SpeedValue(speeds[k].conditions);
       if (!std::isfinite(s)) {
-        return MakeError(ErrorCode::kInvalidArgument,
-                         "speed " + std::to_string(k + 1) + " has no " +
-                             std::string(ToString(speed_variable)) +
-                             " (Reynolds needs the tip diameter)");
+        return MakeError(ErrorCode::kInvalidArgument, "speed " + std::to_string(k + 1) +
+                                                          " has no " +
+                                                          std::string(ToString(speed_variable)) +
+                                                          " (Reynolds needs the tip diameter)");
       }
       if (k > 0 && !(s > SpeedValue(speeds[k - 1].conditions))) {
-        return MakeError(ErrorCode::kInvalidArgument,
-                         "speeds must be distinct and ascending in " +
-                             std::string(ToString(speed_variable)));
+        return MakeError(ErrorCode::kInvalidArgument, "speeds must be distinct and ascending in " +
+                                                          std::string(ToString(speed_variable)));
       }
     }
   }
@@ -119,9 +124,8 @@ Status ProbeCalibration::Validate() const {
 }
 
 void ProbeCalibration::SortSpeeds() {
-  std::ranges::stable_sort(speeds, {}, [this](const SpeedCalibration& s) {
-    return SpeedValue(s.conditions);
-  });
+  std::ranges::stable_sort(speeds, {},
+                           [this](const SpeedCalibration& s) { return SpeedValue(s.conditions); });
 }
 
 }  // namespace probecal

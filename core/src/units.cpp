@@ -21,11 +21,16 @@ struct PressureSpelling {
 };
 
 constexpr std::array kPressureSpellings = {
-    PressureSpelling{"pa", PressureUnit::kPascal},       PressureSpelling{"hpa", PressureUnit::kHectopascal},
-    PressureSpelling{"kpa", PressureUnit::kKilopascal},  PressureSpelling{"mbar", PressureUnit::kMillibar},
-    PressureSpelling{"bar", PressureUnit::kBar},         PressureSpelling{"torr", PressureUnit::kTorr},
-    PressureSpelling{"mmhg", PressureUnit::kMmHg},       PressureSpelling{"inh2o", PressureUnit::kInH2O},
-    PressureSpelling{"psi", PressureUnit::kPsi},         PressureSpelling{"atm", PressureUnit::kAtm},
+    PressureSpelling{"pa", PressureUnit::kPascal},
+    PressureSpelling{"hpa", PressureUnit::kHectopascal},
+    PressureSpelling{"kpa", PressureUnit::kKilopascal},
+    PressureSpelling{"mbar", PressureUnit::kMillibar},
+    PressureSpelling{"bar", PressureUnit::kBar},
+    PressureSpelling{"torr", PressureUnit::kTorr},
+    PressureSpelling{"mmhg", PressureUnit::kMmHg},
+    PressureSpelling{"inh2o", PressureUnit::kInH2O},
+    PressureSpelling{"psi", PressureUnit::kPsi},
+    PressureSpelling{"atm", PressureUnit::kAtm},
 };
 
 }  // namespace
@@ -42,7 +47,11 @@ Result<PressureUnit> ParsePressureUnit(std::string_view text) {
 
 Result<TemperatureUnit> ParseTemperatureUnit(std::string_view text) {
   const std::string key = Lower(text);
-  if (key == "c" || key == "degc" || key == "\xc2\xb0" "c" || key == "celsius") {
+  if (key == "c" || key == "degc" ||
+      key ==
+          "\xc2\xb0"
+          "c" ||
+      key == "celsius") {
     return TemperatureUnit::kCelsius;
   }
   if (key == "k" || key == "kelvin") return TemperatureUnit::kKelvin;
@@ -52,32 +61,52 @@ Result<TemperatureUnit> ParseTemperatureUnit(std::string_view text) {
 
 double PascalPer(PressureUnit unit) {
   switch (unit) {
-    case PressureUnit::kPascal: return 1.0;
-    case PressureUnit::kHectopascal: return 100.0;
-    case PressureUnit::kKilopascal: return 1000.0;
-    case PressureUnit::kMillibar: return 100.0;
-    case PressureUnit::kBar: return 1.0e5;
-    case PressureUnit::kTorr: return kPascalPerTorr;
-    case PressureUnit::kMmHg: return kPascalPerMmHg;
-    case PressureUnit::kInH2O: return kPascalPerInH2O;
-    case PressureUnit::kPsi: return kPascalPerPsi;
-    case PressureUnit::kAtm: return kPascalPerAtm;
+    case PressureUnit::kPascal:
+      return 1.0;
+    case PressureUnit::kHectopascal:
+      return 100.0;
+    case PressureUnit::kKilopascal:
+      return 1000.0;
+    case PressureUnit::kMillibar:
+      return 100.0;
+    case PressureUnit::kBar:
+      return 1.0e5;
+    case PressureUnit::kTorr:
+      return kPascalPerTorr;
+    case PressureUnit::kMmHg:
+      return kPascalPerMmHg;
+    case PressureUnit::kInH2O:
+      return kPascalPerInH2O;
+    case PressureUnit::kPsi:
+      return kPascalPerPsi;
+    case PressureUnit::kAtm:
+      return kPascalPerAtm;
   }
   return 1.0;
 }
 
 std::string_view Symbol(PressureUnit unit) {
   switch (unit) {
-    case PressureUnit::kPascal: return "Pa";
-    case PressureUnit::kHectopascal: return "hPa";
-    case PressureUnit::kKilopascal: return "kPa";
-    case PressureUnit::kMillibar: return "mbar";
-    case PressureUnit::kBar: return "bar";
-    case PressureUnit::kTorr: return "Torr";
-    case PressureUnit::kMmHg: return "mmHg";
-    case PressureUnit::kInH2O: return "inH2O";
-    case PressureUnit::kPsi: return "psi";
-    case PressureUnit::kAtm: return "atm";
+    case PressureUnit::kPascal:
+      return "Pa";
+    case PressureUnit::kHectopascal:
+      return "hPa";
+    case PressureUnit::kKilopascal:
+      return "kPa";
+    case PressureUnit::kMillibar:
+      return "mbar";
+    case PressureUnit::kBar:
+      return "bar";
+    case PressureUnit::kTorr:
+      return "Torr";
+    case PressureUnit::kMmHg:
+      return "mmHg";
+    case PressureUnit::kInH2O:
+      return "inH2O";
+    case PressureUnit::kPsi:
+      return "psi";
+    case PressureUnit::kAtm:
+      return "atm";
   }
   return "Pa";
 }

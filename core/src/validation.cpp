@@ -94,13 +94,20 @@ Result<AcceptanceGate> AcceptanceGate::Parse(std::string_view spec) {
       return MakeError(ErrorCode::kInvalidArgument,
                        "gate: '" + std::string(text) + "' is not a non-negative number");
     }
-    if (key == "alpha_rmse") gate.alpha_rmse_deg = value;
-    else if (key == "beta_rmse") gate.beta_rmse_deg = value;
-    else if (key == "alpha_max") gate.alpha_max_deg = value;
-    else if (key == "beta_max") gate.beta_max_deg = value;
-    else if (key == "q_rel_rmse") gate.q_rel_rmse = value;
-    else if (key == "q_rel_max") gate.q_rel_max = value;
-    else if (key == "max_invalid") gate.max_invalid = static_cast<std::size_t>(value);
+    if (key == "alpha_rmse")
+      gate.alpha_rmse_deg = value;
+    else if (key == "beta_rmse")
+      gate.beta_rmse_deg = value;
+    else if (key == "alpha_max")
+      gate.alpha_max_deg = value;
+    else if (key == "beta_max")
+      gate.beta_max_deg = value;
+    else if (key == "q_rel_rmse")
+      gate.q_rel_rmse = value;
+    else if (key == "q_rel_max")
+      gate.q_rel_max = value;
+    else if (key == "max_invalid")
+      gate.max_invalid = static_cast<std::size_t>(value);
     else {
       return MakeError(ErrorCode::kInvalidArgument,
                        "gate: unknown limit '" + std::string(key) +
@@ -134,7 +141,8 @@ GateVerdict EvaluateGate(const AcceptanceGate& gate, const ValidationReport& r) 
   check(gate.q_rel_rmse, r.q_rel.rmse, "q relative RMSE");
   check(gate.q_rel_max, r.q_rel.max_abs, "q relative max |error|");
   if (gate.max_invalid) {
-    const std::size_t invalid = std::max({r.alpha_deg.invalid, r.beta_deg.invalid, r.q_rel.invalid});
+    const std::size_t invalid =
+        std::max({r.alpha_deg.invalid, r.beta_deg.invalid, r.q_rel.invalid});
     if (invalid > *gate.max_invalid) {
       v.passed = false;
       v.failures.push_back("unresolved points " + std::to_string(invalid) + " > limit " +

@@ -4,12 +4,12 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -82,14 +82,15 @@ TEST_F(Cli, FitJsonSummary) {
 // Acceptance 2: apply on the validation points of a fitted file reproduces the fit's numbers.
 TEST_F(Cli, ApplyReproducesTheFitValidation) {
   for (const char* method : {"poly", "local"}) {
-    const CommandResult fit = Probecal("fit --pcf '" + kPcf + "' --method " + method + " --json -o '" +
-                             Path("cal.json") + "'");
+    const CommandResult fit = Probecal("fit --pcf '" + kPcf + "' --method " + method +
+                                       " --json -o '" + Path("cal.json") + "'");
     ASSERT_EQ(fit.code, 0) << fit.err;
     const auto summary = nlohmann::json::parse(fit.out);
-    const CommandResult exp = Probecal("pcf-export --pcf '" + kPcf + "' -o '" + Path("val.csv") + "'");
+    const CommandResult exp =
+        Probecal("pcf-export --pcf '" + kPcf + "' -o '" + Path("val.csv") + "'");
     ASSERT_EQ(exp.code, 0) << exp.err;
     const CommandResult app = Probecal("apply --calibration '" + Path("cal.json") + "' --input '" +
-                             Path("val.csv") + "' -o '" + Path("out.csv") + "'");
+                                       Path("val.csv") + "' -o '" + Path("out.csv") + "'");
     ASSERT_EQ(app.code, 0) << app.err;
 
     // Read the output table back: truth columns passed through, estimates appended.
@@ -139,7 +140,7 @@ TEST_F(Cli, BadInputGivesExitTwoFileLineAndNoOutput) {
     Write(c.name, c.text);
     const std::string out = Path(std::string(c.name) + ".out");
     const CommandResult r = Probecal("apply --calibration '" + Path("cal.json") + "' --input '" +
-                           Path(c.name) + "' -o '" + out + "'");
+                                     Path(c.name) + "' -o '" + out + "'");
     EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.where), std::string::npos) << c.name << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.name;
@@ -168,8 +169,8 @@ TEST_F(Cli, UsageErrorsAndGate) {
   EXPECT_EQ(Probecal("fit --pcf '" + kPcf + "' --method cubist").code, 2);
   EXPECT_EQ(Probecal("fit --help").code, 0);
   // A missed acceptance gate: exit 3 and the calibration is not written.
-  const CommandResult r = Probecal("fit --pcf '" + kPcf + "' --gate alpha_rmse=0.0001 -o '" +
-                         Path("cal.json") + "'");
+  const CommandResult r =
+      Probecal("fit --pcf '" + kPcf + "' --gate alpha_rmse=0.0001 -o '" + Path("cal.json") + "'");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.out.find("gate FAILED"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(Path("cal.json")));

@@ -85,9 +85,8 @@ TEST(Fit, DeterministicAndCancellable) {
   EXPECT_EQ(a->calibration.speeds[0].surfaces[0].coefficients,
             b->calibration.speeds[0].surfaces[0].coefficients);
   int calls = 0;
-  auto c = FitProbeCalibration(probe, {d}, FitOptions{}, [&](double, std::string_view) {
-    return ++calls < 1;
-  });
+  auto c = FitProbeCalibration(probe, {d}, FitOptions{},
+                               [&](double, std::string_view) { return ++calls < 1; });
   ASSERT_FALSE(c);
   EXPECT_EQ(c.error().code, ErrorCode::kCancelled);
 }
@@ -161,7 +160,8 @@ TEST(Fit, TwoSpeedsBeatOneAtTheMiddleMach) {
   auto one = FitProbeCalibration(probe, {lo}, FitOptions{});
   ASSERT_TRUE(both && one);
   ASSERT_EQ(both->calibration.speeds.size(), 2U);
-  EXPECT_LT(both->calibration.speeds[0].conditions.mach, both->calibration.speeds[1].conditions.mach);
+  EXPECT_LT(both->calibration.speeds[0].conditions.mach,
+            both->calibration.speeds[1].conditions.mach);
   auto a = ValidateCalibration(both->calibration, mid.validation, 5.0);
   auto b = ValidateCalibration(one->calibration, mid.validation, 5.0);
   ASSERT_TRUE(a && b);

@@ -12,8 +12,8 @@
 namespace probecal::calibration {
 namespace {
 
-const std::string kFile =
-    std::string(PROBECAL_TEST_DATA_DIR) + "/calibration/aeroprobe-nasa-16328/16328-1/16328-1_M100.csv";
+const std::string kFile = std::string(PROBECAL_TEST_DATA_DIR) +
+                          "/calibration/aeroprobe-nasa-16328/16328-1/16328-1_M100.csv";
 
 TEST(PcfReader, RealFileHoldsItsPoints) {
   auto f = ReadPcfFile(kFile);

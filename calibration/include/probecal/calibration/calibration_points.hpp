@@ -15,8 +15,8 @@ namespace probecal::calibration {
 
 struct CalibrationPoints {
   std::vector<double> alpha_deg, beta_deg, cone_deg, roll_deg;  // truth
-  std::vector<double> centre, right, left, down, up;  // Pa, against the reference
-  std::vector<double> total_pressure;   // P0, Pa against the reference
+  std::vector<double> centre, right, left, down, up;            // Pa, against the reference
+  std::vector<double> total_pressure;                           // P0, Pa against the reference
   std::vector<double> static_pressure;  // Ps, Pa against the reference (0 when it *is* Ps)
   std::vector<double> reference_abs;    // absolute pressure of the reference, Pa
   std::vector<double> temperature_k;
@@ -34,7 +34,7 @@ CalibrationPoints PointsFromPcf(const std::vector<PcfPoint>& points, const PortM
 
 // One speed of one probe: fit points, validation points and where they came from.
 struct SpeedData {
-  std::string source;          // file name
+  std::string source;  // file name
   double mach_nominal = 0.0;
   CalibrationPoints fit;
   CalibrationPoints validation;

@@ -46,7 +46,7 @@ struct SpeedFitReport {
 
 struct FitResult {
   ProbeCalibration calibration;
-  ValidationReport validation;  // all validation points of all speeds
+  ValidationReport validation;         // all validation points of all speeds
   std::vector<SpeedFitReport> speeds;  // in calibration (ascending speed) order
   GateVerdict gate;
   std::vector<std::string> warnings;
@@ -61,8 +61,7 @@ Result<FitResult> FitProbeCalibration(const ProbeDescription& probe,
 
 // Applies `calibration` to points and compares with their truth.
 Result<ValidationReport> ValidateCalibration(const ProbeCalibration& calibration,
-                                             const CalibrationPoints& points,
-                                             double bin_width_deg);
+                                             const CalibrationPoints& points, double bin_width_deg);
 
 // Conditions of a speed from its fit points (means; density from p, T, RH).
 FlowConditions ConditionsFromPoints(const CalibrationPoints& points, double mach_nominal,

@@ -17,13 +17,13 @@
 namespace probecal::calibration {
 
 struct PcfPoint {
-  double cone_deg = 0.0;        // Theta
-  double roll_deg = 0.0;        // Phi
+  double cone_deg = 0.0;            // Theta
+  double roll_deg = 0.0;            // Phi
   std::array<double, 6> port_pa{};  // P1..P6 (NP of them), Pa gauge re Ps; unused entries 0
-  double total_pa = 0.0;        // Pt, Pa gauge re Ps: the reference dynamic (impact) pressure
-  double static_abs_pa = 0.0;   // Ps, Pa absolute
-  double temperature_k = 0.0;   // Ts
-  std::int64_t line = 0;        // where it came from, for messages
+  double total_pa = 0.0;            // Pt, Pa gauge re Ps: the reference dynamic (impact) pressure
+  double static_abs_pa = 0.0;       // Ps, Pa absolute
+  double temperature_k = 0.0;       // Ts
+  std::int64_t line = 0;            // where it came from, for messages
 };
 
 struct PcfFile {

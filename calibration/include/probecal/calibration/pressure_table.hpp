@@ -27,8 +27,8 @@ struct PressureTable {
   std::vector<double> reference_abs_pa;        // empty when the column is absent
   std::vector<double> temperature_k;
   std::vector<double> relative_humidity;
-  std::vector<std::string> passthrough_headers;         // as written in the input
-  std::vector<std::vector<std::string>> passthrough;    // [column][row]
+  std::vector<std::string> passthrough_headers;       // as written in the input
+  std::vector<std::vector<std::string>> passthrough;  // [column][row]
   std::size_t rows = 0;
 };
 

@@ -5,7 +5,7 @@
 
 namespace probecal::atmosphere {
 
-inline constexpr double kGasConstantDryAir = 287.058;     // J/(kg K)
+inline constexpr double kGasConstantDryAir = 287.058;       // J/(kg K)
 inline constexpr double kGasConstantWaterVapour = 461.495;  // J/(kg K)
 inline constexpr double kHeatCapacityRatio = 1.4;
 

@@ -62,13 +62,13 @@ inline double CpStatic(const ProbeCoefficients& c, double static_pressure) {
 }
 
 struct TotalStatic {
-  double total = 0.0;   // P0
-  double static_ = 0.0; // Ps
+  double total = 0.0;    // P0
+  double static_ = 0.0;  // Ps
 };
 
 // Inverts the Cp_total / Cp_static definitions (for either denominator).
-inline TotalStatic ReconstructTotalStatic(const ProbeCoefficients& c, double centre, double cp_total,
-                                          double cp_static) {
+inline TotalStatic ReconstructTotalStatic(const ProbeCoefficients& c, double centre,
+                                          double cp_total, double cp_static) {
   return TotalStatic{centre - cp_total * c.denominator, c.side_mean - cp_static * c.denominator};
 }
 

@@ -11,7 +11,7 @@
 namespace probecal::text {
 
 struct Line {
-  std::string_view text;  // without the line terminator (LF, CRLF or CR)
+  std::string_view text;    // without the line terminator (LF, CRLF or CR)
   std::int64_t number = 0;  // 1-based
   std::int64_t offset = 0;  // byte offset of the first character
 };

@@ -23,9 +23,9 @@ enum class ErrorCode {
 struct Error {
   ErrorCode code = ErrorCode::kInvalidArgument;
   std::string message;
-  std::string file;         // empty when the error is not tied to a file
-  std::int64_t line = 0;    // 1-based; 0 when unknown
-  std::int64_t offset = -1; // byte offset; -1 when unknown
+  std::string file;          // empty when the error is not tied to a file
+  std::int64_t line = 0;     // 1-based; 0 when unknown
+  std::int64_t offset = -1;  // byte offset; -1 when unknown
 
   // "file:line: message", "file: byte 123: message" or just "message".
   [[nodiscard]] std::string ToString() const;
@@ -43,7 +43,8 @@ inline std::unexpected<Error> MakeError(ErrorCode code, std::string message) {
   return std::unexpected(Error{code, std::move(message), {}, 0, -1});
 }
 
-inline std::unexpected<Error> MakeParseError(std::string file, std::int64_t line, std::string message) {
+inline std::unexpected<Error> MakeParseError(std::string file, std::int64_t line,
+                                             std::string message) {
   return std::unexpected(Error{ErrorCode::kParse, std::move(message), std::move(file), line, -1});
 }
 

@@ -69,9 +69,9 @@ class LocalSurface {
   void Nearest(double xs, double ys, int k, int skip, std::vector<int>& out) const;
 
   InputScaling scaling_;
-  std::vector<double> x_, y_;      // unscaled, as stored in a calibration file
-  std::vector<double> xs_, ys_;    // scaled
-  Eigen::MatrixXd values_;         // n x outputs
+  std::vector<double> x_, y_;    // unscaled, as stored in a calibration file
+  std::vector<double> xs_, ys_;  // scaled
+  Eigen::MatrixXd values_;       // n x outputs
   std::vector<LocalFitSetting> settings_;
   std::vector<double> loo_rmse_;
   std::vector<Node> nodes_;

@@ -16,7 +16,7 @@ struct PortMap {
   int centre = 1;
   int right = 2;  // starboard: sees more pressure when beta > 0
   int left = 3;
-  int down = 4;   // lower: sees more pressure when alpha > 0
+  int down = 4;  // lower: sees more pressure when alpha > 0
   int up = 5;
   std::optional<int> body_static;  // static ring/port on the probe body, if any
 

@@ -1,7 +1,8 @@
 // A probe calibration as the flight pipeline uses it: for each calibrated speed, four surfaces
 // over (Cp_yaw, Cp_pitch) giving alpha, beta, Cp_total and Cp_static, plus the flow conditions of
 // that speed. Several speeds of one probe form one calibration; apply interpolates between them
-// (apply_calibration.hpp). This is a value type; files are read and written in probecal::calibration.
+// (apply_calibration.hpp). This is a value type; files are read and written in
+// probecal::calibration.
 #pragma once
 
 #include <array>

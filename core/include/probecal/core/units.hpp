@@ -24,8 +24,18 @@ constexpr double RadToDeg(double rad) { return rad * kDegPerRad; }
 constexpr double CelsiusToKelvin(double c) { return c + kZeroCelsiusInKelvin; }
 constexpr double KelvinToCelsius(double k) { return k - kZeroCelsiusInKelvin; }
 
-enum class PressureUnit { kPascal, kHectopascal, kKilopascal, kMillibar, kBar, kTorr, kMmHg, kInH2O,
-                          kPsi, kAtm };
+enum class PressureUnit {
+  kPascal,
+  kHectopascal,
+  kKilopascal,
+  kMillibar,
+  kBar,
+  kTorr,
+  kMmHg,
+  kInH2O,
+  kPsi,
+  kAtm
+};
 enum class TemperatureUnit { kCelsius, kKelvin };
 
 // Case-insensitive: "Pa", "hPa", "kPa", "mbar", "bar", "Torr", "mmHg", "inH2O", "psi", "atm".

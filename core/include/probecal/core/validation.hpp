@@ -40,7 +40,7 @@ struct ValidationReport {
   std::size_t n_points = 0;
   ErrorStats alpha_deg;  // estimate - truth, degrees
   ErrorStats beta_deg;
-  ErrorStats q_rel;      // q_estimate / q_reference - 1 (a fraction, not percent)
+  ErrorStats q_rel;  // q_estimate / q_reference - 1 (a fraction, not percent)
   double bin_width_deg = 5.0;
   std::vector<AngleBinStats> bins;  // non-empty bins only, ascending alpha then beta
 };
