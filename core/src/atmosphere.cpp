@@ -22,9 +22,10 @@ double MoistAirDensity(double pressure_pa, double temperature_k, double rh_perce
 
 double MachFromDynamicPressure(double q_pa, double static_pressure_pa) {
   constexpr double g = kHeatCapacityRatio;
-  const double ratio = q_pa / static_pressure_pa + 1.0;
-  if (!(ratio > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  const double m2 = 2.0 / (g - 1.0) * (std::pow(ratio, (g - 1.0) / g) - 1.0);
+  const double x = q_pa / static_pressure_pa;
+  if (!(x > -1.0)) return std::numeric_limits<double>::quiet_NaN();
+  // (1 + x)^k - 1 without cancellation at small q.
+  const double m2 = 2.0 / (g - 1.0) * std::expm1((g - 1.0) / g * std::log1p(x));
   return std::copysign(std::sqrt(std::abs(m2)), m2);
 }
 
@@ -38,7 +39,7 @@ double AirspeedFromDynamicPressure(double q_pa, double static_pressure_pa, doubl
 
 double DynamicPressureFromMach(double mach, double static_pressure_pa) {
   constexpr double g = kHeatCapacityRatio;
-  return static_pressure_pa * (std::pow(1.0 + 0.5 * (g - 1.0) * mach * mach, g / (g - 1.0)) - 1.0);
+  return static_pressure_pa * std::expm1(g / (g - 1.0) * std::log1p(0.5 * (g - 1.0) * mach * mach));
 }
 
 double DynamicViscosity(double temperature_k) {

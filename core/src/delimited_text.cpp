@@ -61,6 +61,8 @@ std::vector<std::string> SplitFields(std::string_view line, char delimiter) {
       } else {
         current += ch;
       }
+    } else if (was_quoted && (ch == ' ' || (ch == '\t' && delimiter != '\t'))) {
+      // Padding after a closing quote belongs to no field.
     } else if (ch == '"' && Trim(current).empty()) {
       quoted = true;
       was_quoted = true;
@@ -78,7 +80,10 @@ std::vector<std::string> SplitFields(std::string_view line, char delimiter) {
 std::optional<double> ParseDouble(std::string_view field) {
   field = Trim(field);
   if (field.empty()) return std::nullopt;
-  if (field.front() == '+') field.remove_prefix(1);
+  if (field.front() == '+') {
+    field.remove_prefix(1);
+    if (field.empty() || field.front() == '-' || field.front() == '+') return std::nullopt;
+  }
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
   if (ec != std::errc{} || ptr != field.data() + field.size()) return std::nullopt;

@@ -94,21 +94,22 @@ Result<AcceptanceGate> AcceptanceGate::Parse(std::string_view spec) {
       return MakeError(ErrorCode::kInvalidArgument,
                        "gate: '" + std::string(text) + "' is not a non-negative number");
     }
-    if (key == "alpha_rmse")
-      gate.alpha_rmse_deg = value;
-    else if (key == "beta_rmse")
-      gate.beta_rmse_deg = value;
-    else if (key == "alpha_max")
-      gate.alpha_max_deg = value;
-    else if (key == "beta_max")
-      gate.beta_max_deg = value;
-    else if (key == "q_rel_rmse")
-      gate.q_rel_rmse = value;
-    else if (key == "q_rel_max")
-      gate.q_rel_max = value;
-    else if (key == "max_invalid")
+    std::optional<double>* limit = nullptr;
+    if (key == "alpha_rmse") limit = &gate.alpha_rmse_deg;
+    if (key == "beta_rmse") limit = &gate.beta_rmse_deg;
+    if (key == "alpha_max") limit = &gate.alpha_max_deg;
+    if (key == "beta_max") limit = &gate.beta_max_deg;
+    if (key == "q_rel_rmse") limit = &gate.q_rel_rmse;
+    if (key == "q_rel_max") limit = &gate.q_rel_max;
+    if (limit != nullptr) {
+      *limit = value;
+    } else if (key == "max_invalid") {
+      if (!(value == std::floor(value) && value <= 1e15)) {
+        return MakeError(ErrorCode::kInvalidArgument,
+                         "gate: max_invalid must be a whole number of points");
+      }
       gate.max_invalid = static_cast<std::size_t>(value);
-    else {
+    } else {
       return MakeError(ErrorCode::kInvalidArgument,
                        "gate: unknown limit '" + std::string(key) +
                            "' (alpha_rmse, beta_rmse, alpha_max, beta_max, q_rel_rmse, q_rel_max, "

@@ -16,8 +16,9 @@
 // coefficients stay smooth on the axes (a plain min puts a kink there that costs global
 // polynomial fits a factor of four on the Aeroprobe data) and D_w = D + O(angle^2) near the axis.
 // Numerators and the Cp_total / Cp_static formulas are unchanged, with Pbar_w for Pbar. On a
-// potential-flow sphere with 45 deg side holes Cp_yaw stays monotonic to ~76 deg cone
-// (Treaster-Yocum: 55 deg); see docs/calibration-method.md.
+// potential-flow sphere with 45 deg side holes the Treaster-Yocum denominator falls below 0.1 q
+// at ~51 deg cone, the wide one only at 64-67 deg (tests/core/coefficients_test.cpp); see
+// docs/calibration-method.md.
 #pragma once
 
 #include <string_view>
@@ -30,7 +31,7 @@ enum class CoefficientDefinition { kTreasterYocum, kWideAngle };
 
 // Smoothing width of the wide-angle definition, relative to the pressure spread. Smaller keeps
 // the range of the plain lower-of-pair definition, larger approaches Treaster-Yocum; 0.5 keeps
-// the range (monotonic to ~76 deg on the sphere model) at Treaster-Yocum accuracy within 20 deg.
+// most of the range at Treaster-Yocum accuracy within 20 deg (docs/calibration-method.md).
 inline constexpr double kWideSmoothing = 0.5;
 
 std::string_view ToString(CoefficientDefinition definition);  // "treaster-yocum" | "wide"

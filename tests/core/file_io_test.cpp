@@ -1,0 +1,109 @@
+#include "probecal/core/file_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace probecal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory under the system temp dir, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    const auto tag = std::to_string(rd()) + "_" +
+                     std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+    path_ = fs::temp_directory_path() / ("probecal_file_io_test_" + tag);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  [[nodiscard]] int EntryCount() const {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(path_)) ++n;
+    return n;
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(FileIo, WriteThenReadRoundTrip) {
+  const TempDir dir;
+  const fs::path file = dir.path() / "cal.json";
+  std::string bytes = "line 1\r\nline 2\n";
+  bytes.push_back('\0');
+  bytes += "\xff binary tail";
+  ASSERT_TRUE(WriteFileAtomically(file, bytes).has_value());
+  auto read = ReadFileBytes(file);
+  ASSERT_TRUE(read.has_value()) << read.error().ToString();
+  EXPECT_EQ(*read, bytes);
+  EXPECT_EQ(dir.EntryCount(), 1);  // no temporary left beside the target
+}
+
+TEST(FileIo, OverwriteReplacesWholeContentEvenWithNothing) {
+  const TempDir dir;
+  const fs::path file = dir.path() / "out.csv";
+  ASSERT_TRUE(WriteFileAtomically(file, std::string(1000, 'a')).has_value());
+  ASSERT_TRUE(WriteFileAtomically(file, "short").has_value());
+  auto read = ReadFileBytes(file);
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(*read, "short");
+  EXPECT_EQ(dir.EntryCount(), 1);
+  ASSERT_TRUE(WriteFileAtomically(file, "").has_value());
+  auto empty = ReadFileBytes(file);
+  ASSERT_TRUE(empty.has_value());
+  EXPECT_TRUE(empty->empty());
+}
+
+TEST(FileIo, ReadErrorsNameTheFile) {
+  const TempDir dir;
+  const fs::path missing = dir.path() / "missing.pcf";
+  auto read = ReadFileBytes(missing);
+  ASSERT_FALSE(read.has_value());
+  EXPECT_EQ(read.error().code, ErrorCode::kIo);
+  EXPECT_EQ(read.error().file, missing.string());
+  EXPECT_NE(read.error().ToString().find("missing.pcf"), std::string::npos);
+
+  auto directory = ReadFileBytes(dir.path());
+  ASSERT_FALSE(directory.has_value());
+  EXPECT_EQ(directory.error().code, ErrorCode::kIo);
+}
+
+TEST(FileIo, WriteIntoMissingDirectoryFailsCleanly) {
+  const TempDir dir;
+  const fs::path target = dir.path() / "no_such_dir" / "out.txt";
+  auto status = WriteFileAtomically(target, "data");
+  ASSERT_FALSE(status.has_value());
+  EXPECT_EQ(status.error().code, ErrorCode::kIo);
+  EXPECT_FALSE(fs::exists(target));
+  EXPECT_EQ(dir.EntryCount(), 0);
+}
+
+TEST(FileIo, FailedRenameKeepsTheOldTarget) {
+  const TempDir dir;
+  // A non-empty directory in place of the target: rename(2) fails, the temporary is removed.
+  const fs::path target = dir.path() / "occupied";
+  fs::create_directories(target / "child");
+  auto status = WriteFileAtomically(target, "data");
+  ASSERT_FALSE(status.has_value());
+  EXPECT_EQ(status.error().code, ErrorCode::kIo);
+  EXPECT_TRUE(fs::is_directory(target / "child"));
+  EXPECT_EQ(dir.EntryCount(), 1);
+}
+
+}  // namespace
+}  // namespace probecal
