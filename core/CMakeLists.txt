@@ -12,6 +12,7 @@ add_library(probecal_core
   src/polynomial_surface.cpp
   src/probe.cpp
   src/probe_calibration.cpp
+  src/speed_evaluator.cpp
   src/statistics.cpp
   src/surface_fit.cpp
   src/units.cpp

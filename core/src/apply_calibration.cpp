@@ -1,76 +1,27 @@
 #include "probecal/core/apply_calibration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <string>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
 
 #include "probecal/core/atmosphere.hpp"
 #include "probecal/core/units.hpp"
+#include "speed_evaluator.hpp"
 
 namespace probecal {
 namespace {
 
-constexpr int kMaxTerms = TermCount(kMaxSurfaceOrder);
-
-// The four surfaces of one speed, laid out for a tight loop: one basis shared by all outputs
-// (when they share their input scaling, as fitted surfaces do), coefficients zero-padded.
-class SpeedEvaluator {
- public:
-  explicit SpeedEvaluator(const SpeedCalibration& speed) : speed_(&speed) {
-    if (speed.method != SurfaceMethod::kPolynomial) return;
-    shared_ = true;
-    for (const auto& s : speed.surfaces) {
-      order_ = std::max(order_, s.order);
-      shared_ = shared_ && s.scaling.centre == speed.surfaces[0].scaling.centre &&
-                s.scaling.half_range == speed.surfaces[0].scaling.half_range;
-    }
-    terms_ = TermCount(order_);
-    for (int j = 0; j < kSurfaceOutputCount; ++j) {
-      const auto& c = speed.surfaces[j].coefficients;
-      std::fill(coef_[j], coef_[j] + kMaxTerms, 0.0);
-      std::copy(c.begin(), c.end(), coef_[j]);
-    }
-  }
-
-  void Evaluate(double cp_yaw, double cp_pitch, double* out) const {
-    const SpeedCalibration& s = *speed_;
-    if (s.method == SurfaceMethod::kLocal) {
-      s.local->Evaluate(cp_yaw, cp_pitch, std::span<double>(out, kSurfaceOutputCount));
-      return;
-    }
-    if (!shared_) {
-      for (int j = 0; j < kSurfaceOutputCount; ++j) out[j] = s.surfaces[j].Evaluate(cp_yaw, cp_pitch);
-      return;
-    }
-    const InputScaling& sc = s.surfaces[0].scaling;
-    double basis[kMaxTerms];
-    SurfaceBasis(order_, sc.ScaleX(cp_yaw), sc.ScaleY(cp_pitch), basis);
-    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
-    for (int k = 0; k < terms_; ++k) {
-      a0 += coef_[0][k] * basis[k];
-      a1 += coef_[1][k] * basis[k];
-      a2 += coef_[2][k] * basis[k];
-      a3 += coef_[3][k] * basis[k];
-    }
-    out[0] = a0;
-    out[1] = a1;
-    out[2] = a2;
-    out[3] = a3;
-  }
-
- private:
-  const SpeedCalibration* speed_;
-  bool shared_ = false;
-  int order_ = 0;
-  int terms_ = 1;
-  double coef_[kSurfaceOutputCount][kMaxTerms] = {};
-};
-
-double Pick(std::span<const double> column, std::size_t i, const std::optional<double>& override_,
-            double fallback) {
-  if (!column.empty()) return column[i];
-  return override_ ? *override_ : fallback;
-}
+// Samples go through in blocks of kBlock, one stage at a time over the whole block (coefficients,
+// surfaces, pressures, speed and angles, flags): the arithmetic stages become loops over samples
+// that the compiler vectorises, and the library calls of one stage overlap. Outputs are written
+// once, block by block.
+using detail::kBlock;
+using detail::SpeedEvaluator;
+using detail::SurfaceValues;
 
 Status CheckLengths(const PressureSeries& p) {
   const std::size_t n = p.size();
@@ -88,148 +39,323 @@ Status CheckLengths(const PressureSeries& p) {
   return {};
 }
 
-struct Ambient {
-  double reference_abs;  // NaN when unknown
-  double temperature_k;
-  double rh_pct;
+// One ambient quantity: the per-sample column if given, else the override, else the fallback.
+struct AmbientColumn {
+  std::span<const double> column;
+  double constant;
+
+  AmbientColumn(std::span<const double> c, const std::optional<double>& override_, double fallback)
+      : column(c), constant(override_ ? *override_ : fallback) {}
+  void Fill(std::size_t start, std::size_t m, double* out) const {
+    if (column.empty()) {
+      std::fill(out, out + m, constant);
+    } else {
+      std::copy(column.begin() + start, column.begin() + start + m, out);
+    }
+  }
 };
 
 // Quantity of `variable` for a sample with dynamic pressure q and absolute static pressure p.
 double SampleSpeedValue(SpeedVariable variable, double q, double p_abs, double rho, double t_k,
                         double diameter_m) {
   switch (variable) {
-    case SpeedVariable::kDynamicPressure: return q;
+    case SpeedVariable::kDynamicPressure:
+      return q;
     case SpeedVariable::kReynolds: {
       const double u = atmosphere::AirspeedFromDynamicPressure(q, p_abs, rho);
       return atmosphere::ReynoldsNumber(rho, u, diameter_m, t_k);
     }
-    case SpeedVariable::kMach: break;
+    case SpeedVariable::kMach:
+      break;
   }
   return atmosphere::MachFromDynamicPressure(q, p_abs);
 }
+
+// Working arrays of one block (structure of arrays), outputs included.
+struct Block {
+  std::size_t m = 0;
+  HolePressures hp[kBlock];
+  ProbeCoefficients c[kBlock];
+  bool valid[kBlock];
+  double cp_yaw[kBlock], cp_pitch[kBlock];
+  double reference[kBlock], temperature[kBlock], humidity[kBlock], vapour[kBlock];
+  std::vector<SurfaceValues> per_speed;  // surfaces of each blockwise speed
+  SurfaceValues surf;                    // alpha, beta, Cp_total, Cp_static of the sample
+  double p_abs[kBlock], rho[kBlock], ta[kBlock], tb[kBlock];
+  double total[kBlock], static_[kBlock], q[kBlock], static_abs[kBlock], speed[kBlock];
+  double u[kBlock], v[kBlock], w[kBlock];
+  std::uint32_t flags[kBlock];
+
+  void AppendTo(FlowSolution& out) const {
+    auto append = [this](auto& to, const auto* from) { to.insert(to.end(), from, from + m); };
+    append(out.alpha_deg, surf[0].data());
+    append(out.beta_deg, surf[1].data());
+    append(out.total_pressure, total);
+    append(out.static_pressure, static_);
+    append(out.dynamic_pressure, q);
+    append(out.static_pressure_abs, static_abs);
+    append(out.speed, speed);
+    append(out.u, u);
+    append(out.v, v);
+    append(out.w, w);
+    append(out.flags, flags);
+  }
+};
+
+// What one ApplyCalibration call keeps fixed over all samples, and the stages of a block.
+class Applier {
+ public:
+  Applier(const ProbeCalibration& cal, const PressureSeries& p, const AmbientOverrides& ambient)
+      : cal_(cal),
+        p_(p),
+        ref_(cal.speeds[cal.speeds.size() / 2].conditions),
+        reference_(p.reference_pressure, ambient.reference_pressure_pa, kNotAvailable),
+        temperature_(p.temperature_k, ambient.temperature_k, ref_.temperature_k),
+        humidity_(p.relative_humidity, ambient.relative_humidity_pct, ref_.relative_humidity_pct),
+        diameter_(cal.probe.tip.diameter_m.value_or(kNotAvailable)) {
+    double widest = 0.0;
+    for (const auto& s : cal.speeds) {
+      evaluators_.emplace_back(s);
+      speed_values_.push_back(cal.SpeedValue(s.conditions));
+      widest = std::max(widest, s.max_cone_deg);
+    }
+    cone_limit_ = widest + cal.cone_margin_deg;
+    // The cone test compares tan^2 of the cone angle with tan^2 of the limit, and takes the atan
+    // only within a hair of it (the same verdict as the atan alone, without an atan per sample).
+    const double t = std::tan(units::DegToRad(cone_limit_));
+    fast_cone_ = cone_limit_ < 80.0;
+    cone_tan2_lo_ = t * t * (1.0 - 1e-9);
+    cone_tan2_hi_ = t * t * (1.0 + 1e-9);
+    vapour_constant_ = temperature_.column.empty() && humidity_.column.empty();
+    vapour_ = atmosphere::VapourPressure(temperature_.constant, humidity_.constant);
+  }
+
+  void Run(std::size_t start, Block& blk) const {
+    Load(start, blk);
+    Surfaces(blk);
+    Outputs(blk);
+  }
+
+ private:
+  // Hole pressures, coefficients and ambient conditions of samples start .. start + m.
+  void Load(std::size_t start, Block& blk) const {
+    const std::size_t m = blk.m;
+    // All gathered before ComputeCoefficients reads them: no stall on store forwarding.
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t i = start + b;
+      blk.hp[b] = HolePressures{p_.centre[i], p_.right[i], p_.left[i], p_.down[i], p_.up[i]};
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      const ProbeCoefficients& c = blk.c[b] = ComputeCoefficients(cal_.coefficients, blk.hp[b]);
+      blk.valid[b] = c.denominator > 0.0 && std::isfinite(c.cp_yaw) && std::isfinite(c.cp_pitch) &&
+                     std::isfinite(blk.hp[b].centre);
+      blk.cp_yaw[b] = blk.valid[b] ? c.cp_yaw : 0.0;
+      blk.cp_pitch[b] = blk.valid[b] ? c.cp_pitch : 0.0;
+      blk.flags[b] = blk.valid[b] ? 0U : kFlagInvalid;
+    }
+    reference_.Fill(start, m, blk.reference);
+    temperature_.Fill(start, m, blk.temperature);
+    humidity_.Fill(start, m, blk.humidity);
+    for (std::size_t b = 0; b < m; ++b) {
+      blk.vapour[b] = vapour_constant_
+                          ? vapour_
+                          : atmosphere::VapourPressure(blk.temperature[b], blk.humidity[b]);
+    }
+  }
+
+  // Pressures and density (atmosphere::MoistAirDensity, with its vapour pressure computed once
+  // per T and RH) of sample b from its Cp_total and Cp_static.
+  void Pressures(Block& blk, std::size_t b, double cp_total, double cp_static) const {
+    const TotalStatic ts = ReconstructTotalStatic(blk.c[b], blk.hp[b].centre, cp_total, cp_static);
+    blk.total[b] = ts.total;
+    blk.static_[b] = ts.static_;
+    blk.q[b] = ts.total - ts.static_;
+    blk.p_abs[b] =
+        std::isfinite(blk.reference[b]) ? blk.reference[b] + ts.static_ : ref_.static_pressure_pa;
+    const double t = blk.temperature[b], e = blk.vapour[b];
+    blk.rho[b] = (blk.p_abs[b] - e) / (atmosphere::kGasConstantDryAir * t) +
+                 e / (atmosphere::kGasConstantWaterVapour * t);
+  }
+
+  // Surface values of speed k at sample b.
+  void SpeedSurfaces(const Block& blk, std::size_t k, std::size_t b, double* out) const {
+    if (!evaluators_[k].Blockwise()) {
+      evaluators_[k].Evaluate(blk.cp_yaw[b], blk.cp_pitch[b], out);
+      return;
+    }
+    for (int j = 0; j < kSurfaceOutputCount; ++j) out[j] = blk.per_speed[k][j][b];
+  }
+
+  // blk.surf for every valid sample (one speed, or interpolated between speeds).
+  void Surfaces(Block& blk) const {
+    const std::size_t m = blk.m;
+    if (evaluators_.size() == 1 && evaluators_[0].Blockwise()) {
+      evaluators_[0].EvaluateBlock(blk.cp_yaw, blk.cp_pitch, m, blk.surf);
+      return;
+    }
+    blk.per_speed.resize(evaluators_.size());
+    for (std::size_t k = 0; k < evaluators_.size(); ++k) {
+      if (evaluators_[k].Blockwise()) {
+        evaluators_[k].EvaluateBlock(blk.cp_yaw, blk.cp_pitch, m, blk.per_speed[k]);
+      }
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      if (!blk.valid[b]) continue;
+      double values[kSurfaceOutputCount];
+      if (evaluators_.size() == 1) {
+        SpeedSurfaces(blk, 0, b, values);
+      } else {
+        blk.flags[b] |= InterpolateSpeeds(blk, b, values);
+      }
+      for (int j = 0; j < kSurfaceOutputCount; ++j) blk.surf[j][b] = values[j];
+    }
+  }
+
+  // Fixed point in the speed variable: interpolate between the bracketing speeds, recompute the
+  // sample's own speed from the interpolated q, repeat until it settles.
+  std::uint32_t InterpolateSpeeds(Block& blk, std::size_t b, double* surf) const {
+    const std::size_t n_speeds = evaluators_.size();
+    auto speed_value = [&] {
+      return SampleSpeedValue(cal_.speed_variable, blk.q[b], blk.p_abs[b], blk.rho[b],
+                              blk.temperature[b], diameter_);
+    };
+    SpeedSurfaces(blk, n_speeds / 2, b, surf);
+    Pressures(blk, b, surf[2], surf[3]);
+    double s = speed_value();
+    double lo_vals[kSurfaceOutputCount], hi_vals[kSurfaceOutputCount];
+    std::size_t cached_lo = n_speeds, cached_hi = n_speeds;
+    for (int iter = 0; iter < 8 && std::isfinite(s); ++iter) {
+      std::size_t k = 0;
+      while (k + 2 < n_speeds && s > speed_values_[k + 1]) ++k;
+      const double t =
+          std::clamp((s - speed_values_[k]) / (speed_values_[k + 1] - speed_values_[k]), 0.0, 1.0);
+      if (cached_lo != k) SpeedSurfaces(blk, k, b, lo_vals);
+      if (cached_hi != k + 1) SpeedSurfaces(blk, k + 1, b, hi_vals);
+      cached_lo = k;
+      cached_hi = k + 1;
+      for (int j = 0; j < kSurfaceOutputCount; ++j) {
+        surf[j] = (1.0 - t) * lo_vals[j] + t * hi_vals[j];
+      }
+      Pressures(blk, b, surf[2], surf[3]);
+      const double s_new = speed_value();
+      const bool settled = std::abs(s_new - s) <= 1e-10 * std::abs(s);
+      s = s_new;
+      if (settled) break;
+    }
+    const double span = speed_values_.back() - speed_values_.front();
+    if (!(s >= speed_values_.front() - 0.02 * span && s <= speed_values_.back() + 0.02 * span)) {
+      return kFlagOutsideSpeed;
+    }
+    return 0;
+  }
+
+  [[nodiscard]] bool OutsideCone(double ta, double tb) const {
+    const double r2 = ta * ta + tb * tb;
+    if (fast_cone_ && r2 > cone_tan2_hi_) return true;
+    if (fast_cone_ && r2 < cone_tan2_lo_) return false;
+    return units::RadToDeg(std::atan(std::sqrt(r2))) > cone_limit_;
+  }
+
+  // Pressures, speed, velocity components and flags from the surface values.
+  void Outputs(Block& blk) const {
+    const std::size_t m = blk.m;
+    for (std::size_t b = 0; b < m; ++b) Pressures(blk, b, blk.surf[2][b], blk.surf[3][b]);
+    for (std::size_t b = 0; b < m; ++b) {
+      blk.speed[b] = atmosphere::AirspeedFromDynamicPressure(blk.q[b], blk.p_abs[b], blk.rho[b]);
+      blk.ta[b] = std::tan(units::DegToRad(blk.surf[0][b]));
+      blk.tb[b] = std::tan(units::DegToRad(blk.surf[1][b]));
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      if (!blk.valid[b]) {
+        for (double* column :
+             {&blk.surf[0][b], &blk.surf[1][b], &blk.total[b], &blk.static_[b], &blk.q[b],
+              &blk.static_abs[b], &blk.speed[b], &blk.u[b], &blk.v[b], &blk.w[b]}) {
+          *column = kNotAvailable;
+        }
+        continue;
+      }
+      const double ta = blk.ta[b], tb = blk.tb[b];
+      const double scale = blk.speed[b] / std::sqrt(1.0 + ta * ta + tb * tb);
+      blk.u[b] = scale;
+      blk.v[b] = scale * tb;
+      blk.w[b] = scale * ta;
+      blk.static_abs[b] = std::isfinite(blk.reference[b]) ? blk.p_abs[b] : kNotAvailable;
+      if (blk.c[b].denominator < cal_.min_denominator_fraction * blk.q[b]) {
+        blk.flags[b] |= kFlagLowDenominator;
+      }
+      if (OutsideCone(ta, tb)) blk.flags[b] |= kFlagOutsideCone;
+    }
+  }
+
+  const ProbeCalibration& cal_;
+  const PressureSeries& p_;
+  const FlowConditions& ref_;
+  AmbientColumn reference_, temperature_, humidity_;
+  double diameter_;
+  std::vector<SpeedEvaluator> evaluators_;
+  std::vector<double> speed_values_;
+  double cone_limit_ = 0.0;
+  bool fast_cone_ = false;
+  double cone_tan2_lo_ = 0.0, cone_tan2_hi_ = 0.0;
+  bool vapour_constant_ = true;
+  double vapour_ = 0.0;
+};
 
 }  // namespace
 
 void FlowSolution::Resize(std::size_t n) {
   for (auto* column : {&alpha_deg, &beta_deg, &total_pressure, &static_pressure, &dynamic_pressure,
-                  &static_pressure_abs, &speed, &u, &v, &w}) {
+                       &static_pressure_abs, &speed, &u, &v, &w}) {
     column->assign(n, kNotAvailable);
   }
   flags.assign(n, 0);
 }
 
-Result<FlowSolution> ApplyCalibration(const ProbeCalibration& cal, const PressureSeries& p,
-                                      const ApplyOptions& options, ApplySummary* summary) {
-  if (auto ok = cal.Validate(); !ok) return std::unexpected(ok.error());
-  if (auto ok = CheckLengths(p); !ok) return std::unexpected(ok.error());
+Status ApplyCalibrationInto(const ProbeCalibration& cal, const PressureSeries& p,
+                            const ApplyOptions& options, FlowSolution& out, ApplySummary* summary) {
+  auto columns = {&out.alpha_deg,
+                  &out.beta_deg,
+                  &out.total_pressure,
+                  &out.static_pressure,
+                  &out.dynamic_pressure,
+                  &out.static_pressure_abs,
+                  &out.speed,
+                  &out.u,
+                  &out.v,
+                  &out.w};
+  for (auto* column : columns) column->clear();
+  out.flags.clear();
+  if (auto ok = cal.Validate(); !ok) return ok;
+  if (auto ok = CheckLengths(p); !ok) return ok;
   const std::size_t n = p.size();
-  const std::size_t n_speeds = cal.speeds.size();
-  std::vector<SpeedEvaluator> evaluators;
-  std::vector<double> speed_values;
-  for (const auto& s : cal.speeds) {
-    evaluators.emplace_back(s);
-    speed_values.push_back(cal.SpeedValue(s.conditions));
-  }
-  const FlowConditions& ref = cal.speeds[n_speeds / 2].conditions;
-  const double diameter = cal.probe.tip.diameter_m.value_or(kNotAvailable);
-  const double cone_limit = [&] {
-    double widest = 0.0;
-    for (const auto& s : cal.speeds) widest = std::max(widest, s.max_cone_deg);
-    return widest + cal.cone_margin_deg;
-  }();
-
-  FlowSolution out;
-  out.Resize(n);
+  const Applier applier(cal, p, options.ambient);
+  for (auto* column : columns) column->reserve(n);
+  out.flags.reserve(n);
   ApplySummary sum;
   sum.samples = n;
-  for (std::size_t i = 0; i < n; ++i) {
-    const HolePressures hp{p.centre[i], p.right[i], p.left[i], p.down[i], p.up[i]};
-    const ProbeCoefficients c = ComputeCoefficients(cal.coefficients, hp);
-    const Ambient amb{Pick(p.reference_pressure, i, options.ambient.reference_pressure_pa,
-                           kNotAvailable),
-                      Pick(p.temperature_k, i, options.ambient.temperature_k, ref.temperature_k),
-                      Pick(p.relative_humidity, i, options.ambient.relative_humidity_pct,
-                           ref.relative_humidity_pct)};
-    if (!(c.denominator > 0.0) || !std::isfinite(c.cp_yaw) || !std::isfinite(c.cp_pitch) ||
-        !std::isfinite(hp.centre)) {
-      out.flags[i] = kFlagInvalid;
-      ++sum.invalid;
-      continue;
+  auto blk = std::make_unique<Block>();
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    blk->m = std::min(kBlock, n - start);
+    applier.Run(start, *blk);
+    blk->AppendTo(out);
+    for (std::size_t b = 0; b < blk->m; ++b) {
+      const std::uint32_t f = blk->flags[b];
+      sum.invalid += (f & kFlagInvalid) ? 1 : 0;
+      sum.low_denominator += (f & kFlagLowDenominator) ? 1 : 0;
+      sum.outside_cone += (f & kFlagOutsideCone) ? 1 : 0;
+      sum.outside_speed += (f & kFlagOutsideSpeed) ? 1 : 0;
     }
-    std::uint32_t flags = 0;
-    double surf[kSurfaceOutputCount];
-    double q = 0.0, p_abs = 0.0, rho = 0.0;
-    TotalStatic ts;
-    auto finish = [&](const double* values) {
-      ts = ReconstructTotalStatic(c, hp.centre, values[2], values[3]);
-      q = ts.total - ts.static_;
-      p_abs = std::isfinite(amb.reference_abs) ? amb.reference_abs + ts.static_
-                                               : ref.static_pressure_pa;
-      rho = atmosphere::MoistAirDensity(p_abs, amb.temperature_k, amb.rh_pct);
-    };
-    if (n_speeds == 1) {
-      evaluators[0].Evaluate(c.cp_yaw, c.cp_pitch, surf);
-      finish(surf);
-    } else {
-      // Fixed point in the speed variable: interpolate between the bracketing speeds, recompute
-      // the sample's own speed from the interpolated q, repeat until it settles.
-      const std::size_t mid = n_speeds / 2;
-      evaluators[mid].Evaluate(c.cp_yaw, c.cp_pitch, surf);
-      finish(surf);
-      double s = SampleSpeedValue(cal.speed_variable, q, p_abs, rho, amb.temperature_k, diameter);
-      double lo_vals[kSurfaceOutputCount], hi_vals[kSurfaceOutputCount];
-      std::size_t cached_lo = n_speeds, cached_hi = n_speeds;
-      for (int iter = 0; iter < 8 && std::isfinite(s); ++iter) {
-        std::size_t k = 0;
-        while (k + 2 < n_speeds && s > speed_values[k + 1]) ++k;
-        const double t =
-            std::clamp((s - speed_values[k]) / (speed_values[k + 1] - speed_values[k]), 0.0, 1.0);
-        if (cached_lo != k) evaluators[k].Evaluate(c.cp_yaw, c.cp_pitch, lo_vals);
-        if (cached_hi != k + 1) evaluators[k + 1].Evaluate(c.cp_yaw, c.cp_pitch, hi_vals);
-        cached_lo = k;
-        cached_hi = k + 1;
-        for (int j = 0; j < kSurfaceOutputCount; ++j) {
-          surf[j] = (1.0 - t) * lo_vals[j] + t * hi_vals[j];
-        }
-        finish(surf);
-        const double s_new =
-            SampleSpeedValue(cal.speed_variable, q, p_abs, rho, amb.temperature_k, diameter);
-        const bool settled = std::abs(s_new - s) <= 1e-10 * std::abs(s);
-        s = s_new;
-        if (settled) break;
-      }
-      const double span = speed_values.back() - speed_values.front();
-      if (!(s >= speed_values.front() - 0.02 * span && s <= speed_values.back() + 0.02 * span)) {
-        flags |= kFlagOutsideSpeed;
-      }
-    }
-    const double alpha = units::DegToRad(surf[0]);
-    const double beta = units::DegToRad(surf[1]);
-    const double ta = std::tan(alpha);
-    const double tb = std::tan(beta);
-    const double d2 = 1.0 + ta * ta + tb * tb;
-    const double speed = atmosphere::AirspeedFromDynamicPressure(q, p_abs, rho);
-    const double scale = speed / std::sqrt(d2);
-    if (c.denominator < cal.min_denominator_fraction * q) flags |= kFlagLowDenominator;
-    if (units::RadToDeg(std::atan(std::sqrt(ta * ta + tb * tb))) > cone_limit) {
-      flags |= kFlagOutsideCone;
-    }
-    out.alpha_deg[i] = surf[0];
-    out.beta_deg[i] = surf[1];
-    out.total_pressure[i] = ts.total;
-    out.static_pressure[i] = ts.static_;
-    out.dynamic_pressure[i] = q;
-    if (std::isfinite(amb.reference_abs)) out.static_pressure_abs[i] = p_abs;
-    out.speed[i] = speed;
-    out.u[i] = scale;
-    out.v[i] = scale * tb;
-    out.w[i] = scale * ta;
-    out.flags[i] = flags;
-    sum.low_denominator += (flags & kFlagLowDenominator) ? 1 : 0;
-    sum.outside_cone += (flags & kFlagOutsideCone) ? 1 : 0;
-    sum.outside_speed += (flags & kFlagOutsideSpeed) ? 1 : 0;
   }
   if (summary != nullptr) *summary = sum;
+  return {};
+}
+
+Result<FlowSolution> ApplyCalibration(const ProbeCalibration& cal, const PressureSeries& p,
+                                      const ApplyOptions& options, ApplySummary* summary) {
+  FlowSolution out;
+  if (auto ok = ApplyCalibrationInto(cal, p, options, out, summary); !ok) {
+    return std::unexpected(ok.error());
+  }
   return out;
 }
 

@@ -83,6 +83,7 @@ Status OrderSelectionOptions::Validate() const {
 }
 
 std::vector<int> AssignFolds(std::size_t n, int folds, std::uint64_t seed) {
+  folds = std::max(folds, 1);  // a single fold holds everything
   std::vector<std::size_t> perm(n);
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   std::uint64_t state = seed;

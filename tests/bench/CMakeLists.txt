@@ -1,0 +1,11 @@
+# Google Benchmark programs (timing only: nothing here is registered with ctest).
+# Measure in a Release build; see docs/PERFORMANCE.md for the command and the results.
+add_executable(probecal_bench
+  apply_bench.cpp
+  fit_bench.cpp
+  synthetic_probe.cpp)
+target_link_libraries(probecal_bench PRIVATE
+  probecal::calibration probecal::core benchmark::benchmark_main)
+target_compile_definitions(probecal_bench PRIVATE
+  PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
+probecal_target_defaults(probecal_bench)

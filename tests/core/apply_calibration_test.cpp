@@ -246,6 +246,31 @@ TEST(ApplyCalibration, ConeAndDenominatorFlags) {
   EXPECT_EQ(summary.invalid, 0u);
 }
 
+// ApplyCalibrationInto gives the same result into reused storage, and an error leaves it empty.
+TEST(ApplyCalibration, IntoReusedOutputMatchesAndKeepsCapacity) {
+  const ProbeCalibration& cal = PolyCalibration();
+  const Flows big = RandomFlows(300, 20.0, 11);
+  const Flows small = RandomFlows(70, 15.0, 12);
+  FlowSolution out;
+  ASSERT_TRUE(ApplyCalibrationInto(cal, big.columns.Series(), {}, out).has_value());
+  const double* storage = out.alpha_deg.data();
+  ApplySummary summary;
+  ASSERT_TRUE(ApplyCalibrationInto(cal, small.columns.Series(), {}, out, &summary).has_value());
+  EXPECT_EQ(out.alpha_deg.data(), storage);  // no new allocation for a smaller chunk
+  EXPECT_EQ(summary.samples, 70u);
+  ExpectMatchesDirect(cal, small, out);
+  auto fresh = ApplyCalibration(cal, small.columns.Series());
+  ASSERT_TRUE(fresh.has_value());
+  EXPECT_EQ(fresh->alpha_deg, out.alpha_deg);
+  EXPECT_EQ(fresh->speed, out.speed);
+  EXPECT_EQ(fresh->flags, out.flags);
+  PressureSeries broken = small.columns.Series();
+  broken.up = broken.up.first(5);
+  EXPECT_FALSE(ApplyCalibrationInto(cal, broken, {}, out).has_value());
+  EXPECT_EQ(out.size(), 0u);
+  EXPECT_TRUE(out.alpha_deg.empty());
+}
+
 TEST(ApplyCalibration, LengthMismatchAndBadCalibrationAreErrors) {
   const ProbeCalibration& cal = PolyCalibration();
   Flows f = RandomFlows(4, 10.0, 7);

@@ -177,6 +177,9 @@ TEST(AssignFolds, DeterministicBalancedAndCovering) {
   std::vector<int> round_robin(200);
   for (int i = 0; i < 200; ++i) round_robin[i] = i % 10;
   EXPECT_NE(a, round_robin);
+  // Regression (found by the core tests): folds <= 0 divided by zero; now one fold.
+  EXPECT_EQ(AssignFolds(5, 0, 1), std::vector<int>(5, 0));
+  EXPECT_EQ(AssignFolds(5, -3, 1), std::vector<int>(5, 0));
 }
 
 Eigen::MatrixXd SampleOutputs(const std::vector<Monomials>& polys, const Scatter& pts, double sigma,

@@ -70,4 +70,11 @@ Result<FlowSolution> ApplyCalibration(const ProbeCalibration& calibration,
                                       const ApplyOptions& options = {},
                                       ApplySummary* summary = nullptr);
 
+// The same, into `out`: its columns are replaced by the result but keep their capacity, so a
+// stream processed chunk by chunk with one FlowSolution allocates (and page-faults) only once.
+// On error `out` is left empty.
+Status ApplyCalibrationInto(const ProbeCalibration& calibration, const PressureSeries& pressures,
+                            const ApplyOptions& options, FlowSolution& out,
+                            ApplySummary* summary = nullptr);
+
 }  // namespace probecal

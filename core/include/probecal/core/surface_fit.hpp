@@ -37,12 +37,13 @@ struct OrderSelectionOptions {
 };
 
 struct OrderSelection {
-  std::vector<int> orders;   // chosen order per output
+  std::vector<int> orders;  // chosen order per output
   int min_order = 1;
-  Eigen::MatrixXd cv_rmse;   // (max_order - min_order + 1) x m; +inf where an order was not tried
+  Eigen::MatrixXd cv_rmse;  // (max_order - min_order + 1) x m; +inf where an order was not tried
 };
 
-// Fold index (0..folds-1) of each of n points: a seeded Fisher-Yates permutation dealt round-robin.
+// Fold index (0..folds-1) of each of n points: a seeded Fisher-Yates permutation dealt
+// round-robin. folds < 1 is taken as 1.
 std::vector<int> AssignFolds(std::size_t n, int folds, std::uint64_t seed);
 
 Result<OrderSelection> SelectOrdersByCrossValidation(const SurfaceSamples& samples,
