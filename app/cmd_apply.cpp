@@ -71,6 +71,12 @@ int RunApply(const QStringList& arguments) {
   if (options.ambient.temperature_k && !(*options.ambient.temperature_k > 0.0)) {
     return FailUsage("apply", QStringLiteral("--temperature-k must be > 0"));
   }
+  if (options.ambient.reference_pressure_pa && !(*options.ambient.reference_pressure_pa > 0.0)) {
+    return FailUsage("apply", QStringLiteral("--reference-pressure-pa must be > 0"));
+  }
+  if (options.ambient.relative_humidity_pct && !(*options.ambient.relative_humidity_pct >= 0.0)) {
+    return FailUsage("apply", QStringLiteral("--rh-pct must be >= 0"));
+  }
 
   auto doc = calibration::ReadCalibrationFile(cal_path.toStdString());
   if (!doc) return Fail("apply", doc.error());

@@ -136,10 +136,18 @@ Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_vie
           t.hole_pa[r.hole].push_back(*v * r.scale);
           break;
         case ColumnRole::kReference:
+          if (!(*v > 0.0)) {
+            return MakeParseError(src, lines[i].number,
+                                  "column '" + r.header + "': an absolute pressure must be > 0");
+          }
           t.reference_abs_pa.push_back(*v * r.scale);
           break;
         case ColumnRole::kTemperature:
           t.temperature_k.push_back(units::ToKelvin(*v, r.t_unit));
+          if (!(t.temperature_k.back() > 0.0)) {
+            return MakeParseError(src, lines[i].number,
+                                  "column '" + r.header + "': temperature below absolute zero");
+          }
           break;
         case ColumnRole::kHumidity:
           t.relative_humidity.push_back(*v);

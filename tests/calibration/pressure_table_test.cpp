@@ -68,6 +68,9 @@ TEST(PressureTable, Errors) {
   ExpectError(head + "1,2,3,4,5\n1,2,x,4,5\n", 3, "'x' is not a finite number");
   ExpectError(head + "1,2,3,4,5\n1,2,,4,5\n", 3, "P3[Pa]");
   ExpectError(head + "1,2,3,4,5,6\n", 2, "expected 5 fields, found 6");
+  const std::string with_ambient = "P1[Pa],P2[Pa],P3[Pa],P4[Pa],P5[Pa],Pref[hPa],T[C]\n";
+  ExpectError(with_ambient + "1,2,3,4,5,1013,15\n1,2,3,4,5,0,15\n", 3, "must be > 0");
+  ExpectError(with_ambient + "1,2,3,4,5,1013,-300\n", 2, "below absolute zero");
 }
 
 TEST(PressureTable, OutputColumnsAndNumbers) {
