@@ -14,6 +14,7 @@ function(probecal_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(calibration)
 add_subdirectory(app)

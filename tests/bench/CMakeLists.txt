@@ -5,7 +5,7 @@ add_executable(probecal_bench
   fit_bench.cpp
   synthetic_probe.cpp)
 target_link_libraries(probecal_bench PRIVATE
-  probecal::calibration probecal::core benchmark::benchmark_main)
+  probecal::calibration probecal::core probecal::test_support benchmark::benchmark_main)
 target_compile_definitions(probecal_bench PRIVATE
   PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
 probecal_target_defaults(probecal_bench)

@@ -1,5 +1,7 @@
 #include "synthetic_probe.hpp"
 
+#include "hemisphere_probe_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -16,13 +18,6 @@ namespace {
 constexpr double kAmbientPressure = 101325.0;   // Pa, absolute static pressure of the tunnel
 constexpr double kAmbientTemperature = 288.15;  // K
 
-double HolePressure(const Eigen::Vector3d& normal, const Eigen::Vector3d& flow, double ps,
-                    double q) {
-  const double cos_psi = std::clamp(normal.dot(flow), -1.0, 1.0);
-  const double sin2 = 1.0 - cos_psi * cos_psi;
-  return ps + q * (1.0 - 2.25 * sin2);
-}
-
 }  // namespace
 
 double UniformSigned(std::uint64_t& state) {
@@ -35,15 +30,12 @@ double UniformSigned(std::uint64_t& state) {
 
 HolePressures SphereProbe(double alpha_deg, double beta_deg, double ps, double q, double noise_pa,
                           std::uint64_t& state) {
-  const double c = std::cos(std::numbers::pi / 4.0);
-  const double s = std::sin(std::numbers::pi / 4.0);
-  const Eigen::Vector3d flow =
-      BodyDirection(FlowAngles{units::DegToRad(alpha_deg), units::DegToRad(beta_deg)});
-  auto hole = [&](const Eigen::Vector3d& normal) {
-    return HolePressure(normal, flow, ps, q) + noise_pa * UniformSigned(state);
-  };
-  return HolePressures{hole({1.0, 0.0, 0.0}), hole({c, s, 0.0}), hole({c, -s, 0.0}),
-                       hole({c, 0.0, s}), hole({c, 0.0, -s})};
+  static const testmodel::HemisphereProbe probe(45.0);
+  HolePressures p = probe.PressuresDeg(alpha_deg, beta_deg, q, ps);
+  for (double* hole : {&p.centre, &p.right, &p.left, &p.down, &p.up}) {
+    *hole += noise_pa * UniformSigned(state);
+  }
+  return p;
 }
 
 FitTable SphereFitTable(double half_span_deg, double step_deg, double q, std::uint64_t seed) {
@@ -105,16 +97,6 @@ ProbeCalibration SphereCalibration(int order, const std::vector<double>& q_per_s
   return cal;
 }
 
-PressureSeries PressureColumns::Series() const {
-  PressureSeries s;
-  s.centre = centre;
-  s.right = right;
-  s.left = left;
-  s.down = down;
-  s.up = up;
-  return s;
-}
-
 PressureColumns SpherePressures(std::size_t n, double q_mean, std::uint64_t seed) {
   PressureColumns p;
   std::uint64_t state = seed;
@@ -124,12 +106,7 @@ PressureColumns SpherePressures(std::size_t n, double q_mean, std::uint64_t seed
     const double beta = 16.0 * UniformSigned(state);
     const double q = q_mean * (1.0 + 0.2 * UniformSigned(state));
     const double ps = 20.0 * UniformSigned(state);  // static against the reference port
-    const HolePressures hp = SphereProbe(alpha, beta, ps, q, 1e-3 * q_mean, state);
-    p.centre.push_back(hp.centre);
-    p.right.push_back(hp.right);
-    p.left.push_back(hp.left);
-    p.down.push_back(hp.down);
-    p.up.push_back(hp.up);
+    p.Add(SphereProbe(alpha, beta, ps, q, 1e-3 * q_mean, state));
   }
   return p;
 }

@@ -1,7 +1,7 @@
-// Synthetic five-hole probe for the benchmarks: a sphere in potential flow, whose surface pressure
-// at angle psi from the stagnation point is Ps + q (1 - 9/4 sin^2 psi). The centre hole looks along
-// the probe axis, the four side holes 45 deg off it; a small deterministic noise stands in for
-// transducer noise. Gives realistic hole pressures, fit tables and calibrations without any file.
+// Synthetic five-hole probe for the benchmarks: the potential-flow hemisphere of the tests
+// (tests/support/hemisphere_probe_model.hpp, side holes 45 deg off the axis) plus a small
+// deterministic noise for the transducers. Gives realistic hole pressures, fit tables and
+// calibrations without any file.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "hemisphere_probe_model.hpp"
 #include "probecal/core/apply_calibration.hpp"
 #include "probecal/core/probe_calibration.hpp"
 
@@ -36,10 +37,7 @@ FitTable SphereFitTable(double half_span_deg, double step_deg, double q, std::ui
 ProbeCalibration SphereCalibration(int order, const std::vector<double>& q_per_speed);
 
 // n samples of hole pressures in flight: random angles within +-16 deg, q around q_mean (+-20%).
-struct PressureColumns {
-  std::vector<double> centre, right, left, down, up;
-  [[nodiscard]] PressureSeries Series() const;
-};
+using testmodel::PressureColumns;
 PressureColumns SpherePressures(std::size_t n, double q_mean, std::uint64_t seed);
 
 }  // namespace probecal::bench

@@ -7,7 +7,6 @@ probecal_add_gtest(probecal_core_tests
     delimited_text_test.cpp
     file_io_test.cpp
     flow_angles_test.cpp
-    hemisphere_probe_model.cpp
     hemisphere_probe_test.cpp
     local_surface_test.cpp
     probe_calibration_test.cpp
@@ -15,4 +14,4 @@ probecal_add_gtest(probecal_core_tests
     surface_fit_test.cpp
     units_test.cpp
     validation_test.cpp
-  LIBS probecal::core)
+  LIBS probecal::core probecal::test_support)
