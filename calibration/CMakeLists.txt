@@ -4,7 +4,8 @@
 add_library(probecal_calibration
   src/calibration_points.cpp
   src/fit.cpp
-  src/calibration_file.cpp
+  src/calibration_file_read.cpp
+  src/calibration_file_write.cpp
   src/pcf_reader.cpp
   src/pressure_table.cpp
   src/report_json.cpp
