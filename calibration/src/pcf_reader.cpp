@@ -1,5 +1,6 @@
 #include "probecal/calibration/pcf_reader.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -27,60 +28,66 @@ struct Columns {
   std::size_t count = 0;
 };
 
-Result<Columns> MapColumns(const text::Line& line, int ports, const std::string& src) {
-  const auto fields = text::SplitFields(line.text, '\t');
+std::string Lower(std::string_view text) {
+  std::string out(text);
+  for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return out;
+}
+
+// Columns by position (REFERENCE 4.1: names vary between files, "Ps" / "Po", "Ts" / "To", quoted
+// or not; the layout does not): Theta, Phi, P1..P<NP>, Pt, Ps (absolute), T. Units come from each
+// header's brackets, else from the Units= line (pressure first, temperature second).
+Result<Columns> MapColumns(const text::Line& line, int ports, std::string_view units_line,
+                           const std::string& src) {
+  auto fields = text::SplitFields(line.text, '\t');
+  while (!fields.empty() && fields.back().empty()) fields.pop_back();
+  const std::size_t expected = static_cast<std::size_t>(ports) + 5;
+  if (fields.size() != expected) {
+    return MakeParseError(src, line.number,
+                          "expected " + std::to_string(expected) + " columns (Theta, Phi, P1..P" +
+                              std::to_string(ports) + ", Pt, Ps, T), found " +
+                              std::to_string(fields.size()));
+  }
+  std::vector<std::string> default_units;
+  for (const auto& u : text::SplitFields(std::string(text::Trim(units_line)), ' ')) {
+    if (!u.empty()) default_units.push_back(u);
+  }
+  const std::string default_pressure = default_units.empty() ? "Torr" : default_units[0];
+  const std::string default_temperature = default_units.size() < 2 ? "C" : default_units[1];
   Columns c;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (fields[i].empty()) continue;  // trailing tab
-    if (i >= c.scale.size()) return MakeParseError(src, line.number, "too many columns");
-    c.count = i + 1;
-    const text::ColumnHeader h = text::ParseColumnHeader(fields[i]);
-    const int col = static_cast<int>(i);
-    std::string unit = h.unit;
-    if (unit.starts_with("Abs,")) unit = unit.substr(4);
-    auto pressure = [&](int& slot) -> Status {
-      auto u = units::ParsePressureUnit(unit);
-      if (!u) return std::unexpected(u.error().At(src, line.number));
-      slot = col;
-      c.scale[i] = units::PascalPer(*u);
-      return {};
-    };
-    Status ok;
-    if (h.name == "Theta") {
-      c.cone = col;
-    } else if (h.name == "Phi") {
-      c.roll = col;
-    } else if (h.name == "Pt") {
-      ok = pressure(c.total);
-    } else if (h.name == "Ps") {
-      if (h.unit.rfind("Abs", 0) != 0) {
-        return MakeParseError(src, line.number, "column Ps must be absolute ([Abs,unit])");
-      }
-      ok = pressure(c.static_abs);
-    } else if (h.name == "Ts") {
-      auto u = units::ParseTemperatureUnit(h.unit);
-      if (!u) return std::unexpected(u.error().At(src, line.number));
-      c.t_unit = *u;
-      c.temperature = col;
-    } else if (h.name.size() == 2 && h.name[0] == 'P' && h.name[1] >= '1' && h.name[1] <= '6') {
-      const int k = h.name[1] - '1';
-      if (k < ports) ok = pressure(c.port[k]);
+  c.count = expected;
+  c.cone = 0;
+  c.roll = 1;
+  for (int k = 0; k < ports; ++k) c.port[k] = 2 + k;
+  c.total = 2 + ports;
+  c.static_abs = 3 + ports;
+  c.temperature = 4 + ports;
+  const text::ColumnHeader first = text::ParseColumnHeader(fields[0]);
+  const text::ColumnHeader second = text::ParseColumnHeader(fields[1]);
+  if (Lower(first.name) != "theta" || Lower(second.name) != "phi") {
+    return MakeParseError(src, line.number,
+                          "columns 1-2 are '" + fields[0] + "', '" + fields[1] +
+                              "'; a PCF file starts with Theta[deg], Phi[deg]");
+  }
+  for (int col = 2; col <= c.static_abs; ++col) {
+    const text::ColumnHeader h = text::ParseColumnHeader(fields[col]);
+    std::string unit = h.unit.empty() ? default_pressure : h.unit;
+    if (Lower(unit).starts_with("abs,")) unit = unit.substr(4);
+    auto u = units::ParsePressureUnit(unit);
+    if (!u) {
+      return MakeParseError(
+          src, line.number,
+          "column " + std::to_string(col + 1) + " '" + fields[col] + "': " + u.error().message);
     }
-    if (!ok) return std::unexpected(ok.error());
+    c.scale[col] = units::PascalPer(*u);
   }
-  auto need = [&](int col, const char* name) -> Status {
-    if (col >= 0) return {};
-    return MakeParseError(src, line.number, std::string("missing column ") + name);
-  };
-  for (auto [col, name] :
-       {std::pair{c.cone, "Theta"}, std::pair{c.roll, "Phi"}, std::pair{c.total, "Pt"},
-        std::pair{c.static_abs, "Ps"}, std::pair{c.temperature, "Ts"}}) {
-    if (auto ok = need(col, name); !ok) return std::unexpected(ok.error());
+  const text::ColumnHeader t = text::ParseColumnHeader(fields[c.temperature]);
+  auto tu = units::ParseTemperatureUnit(t.unit.empty() ? default_temperature : t.unit);
+  if (!tu) {
+    return MakeParseError(src, line.number,
+                          "column '" + fields[c.temperature] + "': " + tu.error().message);
   }
-  for (int k = 0; k < ports; ++k) {
-    const std::string name = "P" + std::to_string(k + 1);
-    if (auto ok = need(c.port[k], name.c_str()); !ok) return std::unexpected(ok.error());
-  }
+  c.t_unit = *tu;
   return c;
 }
 
@@ -92,11 +99,19 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
   f.source = src;
   const auto lines = text::SplitLines(bytes);
   if (lines.empty()) return MakeParseError(src, 0, "empty file");
-  if (text::Trim(lines[0].text) != "FileType=PCF") {
-    return MakeParseError(src, 1, "not a PCF file (first line must be FileType=PCF)");
-  }
   int nhl = 0, cal_pts = -1, tst_pts = -1;
   std::size_t i = 0;
+  std::string units_line;
+  const std::string_view first = text::Trim(lines[0].text);
+  if (first != "FileType=PCF") {
+    // One real Makani file has a corrupted first line; accept it when line 2 is the header's.
+    const bool header_follows = lines.size() > 1 && text::Trim(lines[1].text).starts_with("NHL=");
+    if (first.find('=') != std::string_view::npos || !header_follows) {
+      return MakeParseError(src, 1, "not a PCF file (first line must be FileType=PCF)");
+    }
+    f.warnings.push_back(src + ":1: first line is not FileType=PCF; read as a PCF header");
+    i = 1;
+  }
   for (; i < lines.size(); ++i) {
     const std::string_view t = text::Trim(lines[i].text);
     const auto eq = t.find('=');
@@ -128,6 +143,8 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
       f.facility = value;
     else if (key == "PortNumbering")
       f.port_numbering = value;
+    else if (key == "Units")
+      units_line = value;
     else if (key == "Mach") {
       auto m = text::ParseDouble(value);
       if (!m || !(*m >= 0.0 && *m < 1.0)) {
@@ -151,7 +168,7 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
                           "column header found on line " + std::to_string(lines[i].number) +
                               " but NHL=" + std::to_string(nhl));
   }
-  auto columns = MapColumns(lines[i], f.ports, src);
+  auto columns = MapColumns(lines[i], f.ports, units_line, src);
   if (!columns) return std::unexpected(columns.error());
   const Columns& c = *columns;
   ++i;

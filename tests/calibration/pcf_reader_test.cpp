@@ -80,12 +80,62 @@ TEST(PcfReader, Errors) {
   // Fewer rows than promised: reported on the last line.
   ExpectError(Header(2, 1) + kColumns + kRow, 7, "promises 3 rows");
   // Missing column.
-  ExpectError(Header(1, 0) + "Theta[deg]\tPhi[deg]\tP1[Torr]\n" + kRow, 6, "missing column");
+  ExpectError(Header(1, 0) + "Theta[deg]\tPhi[deg]\tP1[Torr]\n" + kRow, 6, "expected 10 columns");
   // Unknown unit.
-  ExpectError(Header(1, 0) + "Theta[deg]\tPhi[deg]\tP1[furlong]\n" + kRow, 6, "furlong");
+  std::string furlong = kColumns;
+  furlong.replace(furlong.find("P3[Torr]"), 8, "P3[furlong]");
+  ExpectError(Header(1, 0) + furlong + kRow, 6, "furlong");
+  // Not the PCF layout.
+  ExpectError(Header(1, 0) +
+                  "Cone[deg]\tPhi[deg]\tP1[Torr]\tP2[Torr]\tP3[Torr]\tP4[Torr]\t"
+                  "P5[Torr]\tPt[Torr]\tPs[Abs,Torr]\tTs[C]\n" +
+                  kRow,
+              6, "starts with Theta");
   // Bad header count.
   ExpectError("FileType=PCF\nCalPts=abc\n", 2, "CalPts");
   ExpectError("FileType=PCF\nNHL=9\nCalPts=0\nTstPts=0\nNP=5\n" + kColumns, 6, "NHL=9");
+}
+
+// The Makani encoding of the same format (REFERENCE 4.1): CRLF, header lines padded with tabs,
+// no trailing tab on rows, quoted and renamed static/temperature columns, and one real file's
+// corrupted first line. It must read to exactly the same points.
+TEST(PcfReader, MakaniEncodingReadsTheSame) {
+  const std::string nasa = ReadFileBytes(kFile).value();
+  std::string makani;
+  std::size_t start = 0;
+  int line = 0;
+  while (start < nasa.size()) {
+    const std::size_t end = nasa.find('\n', start);
+    std::string text = nasa.substr(start, end - start);
+    start = end == std::string::npos ? nasa.size() : end + 1;
+    ++line;
+    if (line == 1) {
+      text = "rr";
+    } else if (line <= 13) {
+      text += "\t\t\t\t";
+    } else {
+      while (!text.empty() && text.back() == '\t') text.pop_back();
+      if (line == 14) {
+        text.replace(text.find("Ps[Abs,Torr]"), 12, "\"Po[Abs,Torr]\"");
+        text.replace(text.find("Ts[C]"), 5, "To[C]");
+      }
+    }
+    makani += text + "\r\n";
+  }
+  auto a = ParsePcf(nasa, "nasa.csv");
+  auto b = ParsePcf(makani, "makani.pcf");
+  ASSERT_TRUE(a) << a.error().ToString();
+  ASSERT_TRUE(b) << b.error().ToString();
+  ASSERT_EQ(b->calibration.size(), 490U);
+  ASSERT_EQ(b->validation.size(), 95U);
+  EXPECT_EQ(b->serial, "16328-1");
+  ASSERT_EQ(b->warnings.size(), 1U);
+  EXPECT_NE(b->warnings[0].find("makani.pcf:1:"), std::string::npos);
+  for (std::size_t i = 0; i < 490; ++i) {
+    EXPECT_EQ(a->calibration[i].port_pa, b->calibration[i].port_pa);
+    EXPECT_EQ(a->calibration[i].static_abs_pa, b->calibration[i].static_abs_pa);
+    EXPECT_EQ(a->calibration[i].temperature_k, b->calibration[i].temperature_k);
+  }
 }
 
 TEST(PcfReader, MissingFileNamesThePath) {

@@ -2,7 +2,9 @@
 // lines (NHL of them, the column header included), then tab-separated rows: the first CalPts rows
 // are calibration points, the last TstPts independent validation points. Pressures are gauge
 // against the free-jet static Ps (Ps itself is absolute); units come from the column headers.
-// Pure: bytes in, a PcfFile or an Error naming the file and line out.
+// Both real encodings are read (REFERENCE 4.1): NASA (LF, trailing tabs, fixed-width numbers) and
+// Makani (CRLF, tab-padded header, quoted or renamed "Ps"/"Po", "Ts"/"To" columns); columns are
+// taken by position. Pure: bytes in, a PcfFile or an Error naming the file and line out.
 #pragma once
 
 #include <array>
@@ -37,6 +39,7 @@ struct PcfFile {
   int ports = 0;  // NP
   std::vector<PcfPoint> calibration;
   std::vector<PcfPoint> validation;
+  std::vector<std::string> warnings;  // tolerated irregularities, "file:line: what"
 };
 
 Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name);
