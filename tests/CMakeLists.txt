@@ -16,6 +16,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(core)
+add_subdirectory(traverse)
 add_subdirectory(calibration)
 add_subdirectory(app)
 if(PROBECAL_BUILD_BENCHMARKS)

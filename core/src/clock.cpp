@@ -1,0 +1,43 @@
+#include "probecal/core/clock.hpp"
+
+#include <thread>
+
+namespace probecal {
+
+Nanoseconds SteadyClock::Now() const {
+  return std::chrono::duration_cast<Nanoseconds>(
+      std::chrono::steady_clock::now().time_since_epoch());
+}
+
+bool SteadyClock::SleepFor(Nanoseconds d, std::stop_token stop) {
+  if (d <= Nanoseconds::zero()) return !stop.stop_requested();
+  std::mutex m;
+  std::condition_variable_any cv;
+  std::unique_lock lock(m);
+  // Returns true only if the stop was requested before the time ran out.
+  const bool stopped = cv.wait_for(lock, stop, d, [] { return false; });
+  return !stopped && !stop.stop_requested();
+}
+
+bool VirtualClock::SleepFor(Nanoseconds d, std::stop_token stop) {
+  if (stop.stop_requested()) return false;
+  if (d > Nanoseconds::zero()) Advance(d);
+  return true;
+}
+
+void VirtualClock::Advance(Nanoseconds d) {
+  {
+    std::lock_guard lock(mutex_);
+    now_.fetch_add(d.count());
+  }
+  changed_.notify_all();
+}
+
+Nanoseconds VirtualClock::WaitForAdvance(Nanoseconds since,
+                                         std::chrono::milliseconds real_timeout) const {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, real_timeout, [&] { return now_.load() > since.count(); });
+  return Now();
+}
+
+}  // namespace probecal

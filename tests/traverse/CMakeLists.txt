@@ -1,0 +1,5 @@
+add_subdirectory(transport)
+add_subdirectory(vxm)
+add_subdirectory(grbl)
+add_subdirectory(acquisition)
+add_subdirectory(rig)

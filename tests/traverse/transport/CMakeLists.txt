@@ -1,0 +1,1 @@
+# tests of traverse/src/transport

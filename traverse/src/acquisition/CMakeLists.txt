@@ -1,0 +1,1 @@
+# sources of traverse/src/acquisition (owned by its area)

@@ -1,0 +1,1 @@
+# sources of traverse/src/grbl (owned by its area)

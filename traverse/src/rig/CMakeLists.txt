@@ -1,0 +1,1 @@
+# sources of traverse/src/rig (owned by its area)

@@ -1,0 +1,1 @@
+# sources of traverse/src/transport (owned by its area)

@@ -1,0 +1,1 @@
+# sources of traverse/src/vxm (owned by its area)
