@@ -11,6 +11,7 @@ add_library(probecal_core
   src/flow_angles.cpp
   src/local_surface.cpp
   src/polynomial_surface.cpp
+  src/potential_flow_probe.cpp
   src/probe.cpp
   src/probe_calibration.cpp
   src/speed_evaluator.cpp

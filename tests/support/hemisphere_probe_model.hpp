@@ -1,13 +1,7 @@
-// A five-hole probe with a hemispherical tip in potential flow, for tests: known analytic hole
-// pressures, so a calibration fitted to it and inverted can be judged against the exact truth.
-//
-// Potential flow around a sphere gives the surface pressure
-//     P = Ps + q (1 - 9/4 sin^2 psi),
-// with psi the angle between the hole's outward surface normal and the direction the air comes
-// from. In body axes (x forward, y starboard, z down) the centre hole's normal is [1, 0, 0] and the
-// side holes sit at the hole angle d from the axis: right [cos d, sin d, 0], left [cos d, -sin d,
-// 0], down [cos d, 0, sin d], up [cos d, 0, -sin d]. The air arrives from BodyDirection(angles), so
-// cos psi = n . BodyDirection(angles) (flow_angles.hpp conventions).
+// Test helpers around the potential-flow hemisphere probe (core/potential_flow_probe.hpp):
+// calibration points on grids, single-speed polynomial and local calibrations fitted to them,
+// and hole-pressure columns, so a calibration fitted to the model and inverted can be judged
+// against the exact truth.
 #pragma once
 
 #include <array>
@@ -21,22 +15,13 @@
 #include "probecal/core/error.hpp"
 #include "probecal/core/flow_angles.hpp"
 #include "probecal/core/local_surface.hpp"
+#include "probecal/core/potential_flow_probe.hpp"
 #include "probecal/core/probe_calibration.hpp"
 
 namespace probecal::testmodel {
 
-class HemisphereProbe {
- public:
-  explicit HemisphereProbe(double hole_angle_deg = 45.0);
-
-  // Hole pressures for dynamic pressure q and static pressure ps (same reference as the result).
-  [[nodiscard]] HolePressures Pressures(const FlowAngles& angles, double q, double ps) const;
-  [[nodiscard]] HolePressures PressuresDeg(double alpha_deg, double beta_deg, double q,
-                                           double ps) const;
-
- private:
-  std::array<Eigen::Vector3d, 5> normals_;  // centre, right, left, down, up
-};
+// The analytic probe now lives in core (the rig simulator uses it too).
+using HemisphereProbe = HemisphereProbeModel;
 
 // Calibration points: flow angles, the coefficient inputs and the four outputs (n x 4, in
 // SurfaceOutput order). Coefficients do not depend on q or Ps, so none are needed here.

@@ -1,1 +1,7 @@
-# sources of traverse/src/rig (owned by its area)
+# The rig layer: axes in degrees, traverse kinematics and safety rules, channel maps, the
+# probe-in-tunnel simulation, rig configuration.
+target_sources(probecal_traverse PRIVATE
+  axis.cpp
+  pitch_yaw_traverse.cpp
+  traverse_kinematics.cpp
+)

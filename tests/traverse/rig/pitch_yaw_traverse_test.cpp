@@ -1,0 +1,166 @@
+// Axis and traverse layer on an in-memory controller in virtual time: degrees <-> steps, soft
+// limits, backlash, homing before moves, and the fault rules (halt, unhomed, reported once).
+#include "probecal/traverse/pitch_yaw_traverse.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fake_motion_controller.hpp"
+#include "probecal/core/units.hpp"
+
+namespace probecal::traverse {
+namespace {
+
+using testing::FakeMotionController;
+
+TraverseConfig Config() {
+  TraverseConfig c;
+  c.pitch.name = "pitch";
+  c.pitch.motor = 1;
+  c.pitch.steps_per_degree = 10.0 / 0.36;  // 0.36 deg motor, 10:1 gear
+  c.pitch.home_deg = -25.0;
+  c.yaw = c.pitch;
+  c.yaw.name = "yaw";
+  c.yaw.motor = 2;
+  c.yaw.min_deg = -30.0;
+  c.yaw.max_deg = 30.0;
+  c.yaw.home_deg = -35.0;
+  return c;
+}
+
+struct Rig {
+  std::shared_ptr<VirtualClock> clock = std::make_shared<VirtualClock>();
+  FakeMotionController* fake = nullptr;
+  std::unique_ptr<PitchYawTraverse> traverse;
+
+  explicit Rig(TraverseConfig config = Config()) {
+    auto c = std::make_unique<FakeMotionController>(clock);
+    fake = c.get();
+    traverse = std::make_unique<PitchYawTraverse>(std::move(c), std::move(config), clock);
+  }
+};
+
+TEST(PitchYawTraverse, HomesThenReachesStageAndFlowAngles) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  // No move before homing.
+  auto early = rig.traverse->MoveToStage({1.0, 1.0});
+  ASSERT_FALSE(early);
+  EXPECT_EQ(early.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(early.error().ToString().find("fake:traverse"), std::string::npos);
+  ASSERT_TRUE(rig.traverse->Home());
+  auto st = rig.traverse->QueryStatus();
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->pitch.homed && st->yaw.homed);
+  EXPECT_DOUBLE_EQ(st->pitch.position_deg, -25.0);
+  ASSERT_TRUE(rig.traverse->MoveToStage({3.6, -7.2}));
+  st = rig.traverse->QueryStatus();
+  EXPECT_EQ(st->pitch.position_steps, std::llround((3.6 + 25.0) * 10.0 / 0.36));
+  EXPECT_NEAR(st->pitch.position_deg, 3.6, 0.018 + 1e-9);  // half a step
+  EXPECT_NEAR(st->yaw.position_deg, -7.2, 0.018 + 1e-9);
+  ASSERT_TRUE(rig.traverse->MoveToFlow(10.0, -5.0));
+  st = rig.traverse->QueryStatus();
+  const double step = 0.036;  // one motor step in stage degrees
+  EXPECT_NEAR(units::RadToDeg(st->flow.alpha_rad), 10.0, step);
+  EXPECT_NEAR(units::RadToDeg(st->flow.beta_rad), -5.0, step);
+}
+
+TEST(PitchYawTraverse, SoftLimitsAndBacklash) {
+  TraverseConfig c = Config();
+  c.pitch.backlash_deg = 0.5;
+  Rig rig(c);
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  auto far = rig.traverse->MoveToStage({25.0, 0.0});
+  ASSERT_FALSE(far);
+  EXPECT_NE(far.error().message.find("soft limits"), std::string::npos);
+  EXPECT_FALSE(rig.traverse->halted());  // a refused request is not a fault
+  ASSERT_TRUE(rig.traverse->MoveToStage({5.0, 0.0}));
+  const int before = rig.fake->moves;
+  ASSERT_TRUE(rig.traverse->MoveToStage({2.0, 0.0}));  // downwards: overshoot, then approach
+  EXPECT_EQ(rig.fake->moves - before, 2);
+  EXPECT_NEAR(rig.traverse->QueryStatus()->pitch.position_deg, 2.0, 1e-9);
+  const int again = rig.fake->moves;
+  ASSERT_TRUE(rig.traverse->MoveToStage({4.0, 0.0}));  // upwards: straight in
+  EXPECT_EQ(rig.fake->moves - again, 1);
+}
+
+TEST(PitchYawTraverse, LostReplyHaltsUnhomesAndIsReportedOnce) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  rig.fake->lose_replies = true;
+  auto r = rig.traverse->MoveToStage({1.0, 2.0});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().file, "fake:traverse");
+  EXPECT_NE(r.error().message.find("no reply"), std::string::npos);
+  EXPECT_TRUE(rig.traverse->halted());
+  rig.fake->lose_replies = false;
+  auto again = rig.traverse->MoveToStage({1.0, 2.0});
+  ASSERT_FALSE(again);
+  EXPECT_NE(again.error().message.find("halted"), std::string::npos);
+  EXPECT_FALSE(rig.traverse->QueryStatus()->pitch.homed);
+  ASSERT_TRUE(rig.traverse->Home());  // homing clears the halt
+  EXPECT_TRUE(rig.traverse->MoveToStage({1.0, 2.0}));
+}
+
+TEST(PitchYawTraverse, StallTimesOutKillsAndUnhomes) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  rig.fake->motors_[1].stalled = true;
+  const Nanoseconds t0 = rig.clock->Now();
+  auto r = rig.traverse->MoveToStage({10.0, 0.0});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("stalled"), std::string::npos);
+  EXPECT_GE(rig.fake->kills, 1);
+  // Bounded: factor 1.5 x planned time (35 deg at 5 deg/s + ramp) + 2 s margin.
+  EXPECT_LT(ToSeconds(rig.clock->Now() - t0), 1.5 * (35.0 / 5.0 + 0.25) + 2.0 + 0.1);
+  EXPECT_TRUE(rig.traverse->halted());
+}
+
+TEST(PitchYawTraverse, LimitHitIsAFault) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  rig.fake->motors_[2].limit_at = std::llround((5.0 + 35.0) * 10.0 / 0.36);
+  auto r = rig.traverse->MoveToStage({0.0, 10.0});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("limit switch +"), std::string::npos);
+  EXPECT_NE(r.error().message.find("axis yaw"), std::string::npos);
+  EXPECT_GE(rig.fake->stops, 1);  // both axes stopped
+  EXPECT_FALSE(rig.traverse->QueryStatus()->yaw.homed);
+}
+
+TEST(PitchYawTraverse, StopRequestDeceleratesAndKeepsTheReference) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  std::stop_source source;
+  source.request_stop();
+  auto r = rig.traverse->MoveToStage({15.0, 0.0}, source.get_token());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kCancelled);
+  EXPECT_FALSE(rig.traverse->halted());
+  auto st = rig.traverse->QueryStatus();
+  EXPECT_FALSE(st->pitch.moving);
+  EXPECT_TRUE(st->pitch.homed);
+}
+
+TEST(AxisConfig, Validation) {
+  AxisConfig a;
+  EXPECT_TRUE(a.Validate());
+  a.steps_per_degree = 0.0;
+  EXPECT_FALSE(a.Validate());
+  a = AxisConfig{};
+  a.min_deg = 5.0;
+  a.max_deg = 5.0;
+  EXPECT_FALSE(a.Validate());
+  TraverseConfig c = Config();
+  c.yaw.motor = 1;
+  EXPECT_FALSE(c.Validate());
+}
+
+}  // namespace
+}  // namespace probecal::traverse

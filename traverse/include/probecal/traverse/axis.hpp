@@ -1,0 +1,86 @@
+// One stage of the traverse in degrees, above a MotionController motor in steps: degrees <->
+// steps (motor step angle and gearing), soft limits, backlash handling (every target approached
+// from the same side), homing, and a motion timeout of distance/speed plus margin. Waiting polls
+// the controller on the Clock, so it runs in virtual time under test.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stop_token>
+#include <string>
+
+#include "probecal/core/clock.hpp"
+#include "probecal/core/error.hpp"
+#include "probecal/traverse/motion_controller.hpp"
+
+namespace probecal::traverse {
+
+enum class ApproachSide { kFromBelow, kFromAbove };
+
+struct AxisConfig {
+  std::string name = "pitch";
+  int motor = 1;
+  // Motor steps per stage degree: (1 / step angle in deg) * gear ratio * microstepping. The lab's
+  // Vexta motors step 0.36 deg: 2.7778 steps/deg direct, times the gearing.
+  double steps_per_degree = 1.0 / 0.36;
+  double min_deg = -20.0;  // soft limits on the stage reading
+  double max_deg = 20.0;
+  double home_deg = -25.0;  // stage reading at the reference (home) switch
+  HomeDirection home_direction = HomeDirection::kNegative;
+  double speed_deg_s = 5.0;
+  double accel_deg_s2 = 20.0;
+  double backlash_deg = 0.0;  // overshoot beyond the target before approaching it
+  ApproachSide approach = ApproachSide::kFromBelow;
+  double timeout_factor = 1.5;     // motion timeout = factor * planned time + margin
+  double timeout_margin_s = 2.0;
+  double poll_interval_s = 0.05;
+  double home_travel_deg = 60.0;   // farthest the reference run may have to travel
+
+  [[nodiscard]] Status Validate() const;
+  [[nodiscard]] MotorSettings Motor() const;
+};
+
+struct AxisStatus {
+  double position_deg = 0.0;
+  std::int64_t position_steps = 0;
+  bool moving = false;
+  bool homed = false;
+  bool limit_positive = false;
+  bool limit_negative = false;
+};
+
+class Axis {
+ public:
+  Axis(AxisConfig config, MotionController& controller, std::shared_ptr<Clock> clock);
+
+  [[nodiscard]] const AxisConfig& config() const { return config_; }
+  [[nodiscard]] std::int64_t StepsFor(double deg) const;
+  [[nodiscard]] double DegreesFor(std::int64_t steps) const;
+  // Planned time of a move over `steps` (trapezoidal profile), seconds.
+  [[nodiscard]] double PlannedSeconds(double steps) const;
+
+  Status Configure();
+  // Reference run; afterwards the axis reads home_deg at the switch.
+  Status Home(std::stop_token stop = {});
+  // Moves to a stage angle within the soft limits, approaching from the configured side.
+  Status MoveTo(double deg, std::stop_token stop = {});
+  Result<AxisStatus> QueryStatus();
+  [[nodiscard]] bool homed() const { return homed_; }
+  void MarkUnhomed() { homed_ = false; }
+
+ private:
+  // Moves to `steps` and waits until the motor stands there; `what` names the move in errors.
+  Status MoveToSteps(std::int64_t steps, std::stop_token stop);
+  Status WaitForStandstill(std::int64_t target, double timeout_s, bool homing,
+                           std::stop_token stop);
+  // Decelerating stop on request, then waits (bounded) for standstill; returns kCancelled.
+  Status StopAndSettle();
+  Error Fault(const std::string& message) const;
+
+  AxisConfig config_;
+  MotionController* controller_;
+  std::shared_ptr<Clock> clock_;
+  bool homed_ = false;
+};
+
+}  // namespace probecal::traverse

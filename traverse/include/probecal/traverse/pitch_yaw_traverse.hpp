@@ -1,0 +1,71 @@
+// The two-axis pitch/yaw traverse: a MotionController, a pitch and a yaw Axis, and the
+// kinematics that turn stage angles into the flow angles of the probe. Safety rules:
+//  - no move before both axes are homed;
+//  - a fault of any kind (limit hit, stall, lost or garbled reply, controller reset, disconnect)
+//    stops both axes, marks both unhomed (their step counts can no longer be trusted) and is
+//    returned once, with the port named; later moves are refused until the traverse is homed;
+//  - Stop requests (std::stop_token) decelerate the move in progress.
+// Axes move one after the other (pitch, then yaw), so a fault always concerns one known move.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <stop_token>
+
+#include "probecal/core/clock.hpp"
+#include "probecal/core/error.hpp"
+#include "probecal/traverse/axis.hpp"
+#include "probecal/traverse/motion_controller.hpp"
+#include "probecal/traverse/traverse_kinematics.hpp"
+
+namespace probecal::traverse {
+
+struct TraverseConfig {
+  AxisConfig pitch;
+  AxisConfig yaw;
+  TraverseKinematics kinematics;
+
+  [[nodiscard]] Status Validate() const;
+};
+
+struct TraverseStatus {
+  AxisStatus pitch;
+  AxisStatus yaw;
+  FlowAngles flow;  // of the probe at the current stage angles
+  bool halted = false;  // a fault happened; home to continue
+};
+
+class PitchYawTraverse {
+ public:
+  PitchYawTraverse(std::unique_ptr<MotionController> controller, TraverseConfig config,
+                   std::shared_ptr<Clock> clock);
+
+  Status Connect();
+  // Reference run of both axes (pitch, then yaw); clears a halt.
+  Status Home(std::stop_token stop = {});
+  Status MoveToStage(const StageAngles& stage, std::stop_token stop = {});
+  // Moves so that the probe sees (alpha, beta), in degrees.
+  Status MoveToFlow(double alpha_deg, double beta_deg, std::stop_token stop = {});
+  // Decelerating stop of both axes (for a traverse left moving; moves in progress on this object
+  // are stopped through their stop_token).
+  Status Stop();
+  Result<TraverseStatus> QueryStatus();
+
+  [[nodiscard]] const TraverseConfig& config() const { return config_; }
+  [[nodiscard]] std::string_view port() const { return controller_->port(); }
+  [[nodiscard]] bool halted() const { return halt_.has_value(); }
+
+ private:
+  // Applies the fault rules to the outcome of an operation.
+  Status Guard(Status outcome);
+  Status RefuseIfHalted() const;
+
+  std::unique_ptr<MotionController> controller_;
+  TraverseConfig config_;
+  std::shared_ptr<Clock> clock_;
+  Axis pitch_;
+  Axis yaw_;
+  std::optional<Error> halt_;
+};
+
+}  // namespace probecal::traverse

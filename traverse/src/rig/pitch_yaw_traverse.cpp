@@ -1,0 +1,91 @@
+#include "probecal/traverse/pitch_yaw_traverse.hpp"
+
+#include "probecal/core/units.hpp"
+
+namespace probecal::traverse {
+
+Status TraverseConfig::Validate() const {
+  if (auto ok = pitch.Validate(); !ok) return ok;
+  if (auto ok = yaw.Validate(); !ok) return ok;
+  if (pitch.motor == yaw.motor) {
+    return MakeError(ErrorCode::kInvalidArgument, "pitch and yaw axes use the same motor");
+  }
+  return kinematics.Validate();
+}
+
+PitchYawTraverse::PitchYawTraverse(std::unique_ptr<MotionController> controller,
+                                   TraverseConfig config, std::shared_ptr<Clock> clock)
+    : controller_(std::move(controller)),
+      config_(std::move(config)),
+      clock_(std::move(clock)),
+      pitch_(config_.pitch, *controller_, clock_),
+      yaw_(config_.yaw, *controller_, clock_) {}
+
+Status PitchYawTraverse::Connect() {
+  if (auto ok = config_.Validate(); !ok) return ok;
+  if (auto ok = controller_->Connect(); !ok) return Guard(ok);
+  if (auto ok = pitch_.Configure(); !ok) return Guard(ok);
+  return Guard(yaw_.Configure());
+}
+
+Status PitchYawTraverse::Guard(Status outcome) {
+  if (outcome) return outcome;
+  const Error& e = outcome.error();
+  // Refused requests and operator stops are not faults: nothing moved that should not have.
+  if (e.code == ErrorCode::kInvalidArgument || e.code == ErrorCode::kCancelled) return outcome;
+  (void)controller_->Stop();
+  pitch_.MarkUnhomed();
+  yaw_.MarkUnhomed();
+  Error reported = e;
+  if (reported.file.empty()) reported.file = std::string(controller_->port());
+  halt_ = reported;
+  return std::unexpected(reported);
+}
+
+Status PitchYawTraverse::RefuseIfHalted() const {
+  if (!halt_) return {};
+  return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                               "traverse halted after a fault (" + halt_->message +
+                                   "); home it before moving",
+                               std::string(controller_->port()), 0, -1});
+}
+
+Status PitchYawTraverse::Home(std::stop_token stop) {
+  halt_.reset();
+  if (auto ok = pitch_.Home(stop); !ok) return Guard(ok);
+  return Guard(yaw_.Home(stop));
+}
+
+Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token stop) {
+  if (auto ok = RefuseIfHalted(); !ok) return ok;
+  if (!pitch_.homed() || !yaw_.homed()) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "traverse not homed; home before moving",
+                                 std::string(controller_->port()), 0, -1});
+  }
+  if (auto ok = pitch_.MoveTo(stage.pitch_deg, stop); !ok) return Guard(ok);
+  return Guard(yaw_.MoveTo(stage.yaw_deg, stop));
+}
+
+Status PitchYawTraverse::MoveToFlow(double alpha_deg, double beta_deg, std::stop_token stop) {
+  const StageAngles stage = config_.kinematics.StageFromFlow(
+      FlowAngles{units::DegToRad(alpha_deg), units::DegToRad(beta_deg)});
+  return MoveToStage(stage, stop);
+}
+
+Status PitchYawTraverse::Stop() { return controller_->Stop(); }
+
+Result<TraverseStatus> PitchYawTraverse::QueryStatus() {
+  TraverseStatus s;
+  auto p = pitch_.QueryStatus();
+  if (!p) return std::unexpected(p.error());
+  auto y = yaw_.QueryStatus();
+  if (!y) return std::unexpected(y.error());
+  s.pitch = *p;
+  s.yaw = *y;
+  s.flow = config_.kinematics.FlowFromStage(StageAngles{p->position_deg, y->position_deg});
+  s.halted = halt_.has_value();
+  return s;
+}
+
+}  // namespace probecal::traverse
