@@ -2,5 +2,6 @@
 probecal_add_gtest(probecal_rig_tests
   SOURCES
     pitch_yaw_traverse_test.cpp
+    probe_in_tunnel_test.cpp
     traverse_kinematics_test.cpp
   LIBS probecal::traverse probecal::core)

@@ -2,6 +2,8 @@
 # probe-in-tunnel simulation, rig configuration.
 target_sources(probecal_traverse PRIVATE
   axis.cpp
+  channel_map.cpp
   pitch_yaw_traverse.cpp
+  probe_in_tunnel.cpp
   traverse_kinematics.cpp
 )
