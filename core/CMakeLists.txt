@@ -24,6 +24,7 @@ add_library(probecal::core ALIAS probecal_core)
 target_include_directories(probecal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(probecal_core PUBLIC cxx_std_23)
-# Eigen types appear in public headers (surface samples, cross-validation tables).
-target_link_libraries(probecal_core PUBLIC Eigen3::Eigen)
+# Eigen types appear in public headers (surface samples, cross-validation tables), nlohmann
+# types in json_reader.hpp.
+target_link_libraries(probecal_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 probecal_target_defaults(probecal_core)

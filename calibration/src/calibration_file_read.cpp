@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "calibration_file_format.hpp"
-#include "json_support.hpp"
+#include "probecal/core/json_reader.hpp"
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/core/file_io.hpp"
 #include "report_json.hpp"

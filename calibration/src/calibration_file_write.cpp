@@ -2,7 +2,7 @@
 #include "probecal/calibration/calibration_file.hpp"
 
 #include "calibration_file_format.hpp"
-#include "json_support.hpp"
+#include "probecal/core/json_reader.hpp"
 #include "report_json.hpp"
 
 namespace probecal::calibration {

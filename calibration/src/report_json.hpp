@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_support.hpp"
+#include "probecal/core/json_reader.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/core/validation.hpp"
 

@@ -1,9 +1,12 @@
-// Private helpers for reading JSON documents into values with errors that name the file and the
-// JSON path of the offending member (e.g. "CAL.json: speeds[0].surfaces.alpha_deg.order: ...").
+// Helpers for reading JSON documents (calibration files, rig configurations, sweep plans) into
+// values with errors that name the file and the JSON path of the offending member, e.g.
+// "CAL.json: speeds[0].surfaces.alpha_deg.order: expected an integer".
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -11,7 +14,7 @@
 
 #include "probecal/core/error.hpp"
 
-namespace probecal::calibration::json_support {
+namespace probecal::json_support {
 
 using nlohmann::json;
 
@@ -59,6 +62,31 @@ class Reader {
     return (*m)->get<std::string>();
   }
 
+  Result<int> OptionalInteger(const json& obj, const std::string& path, const char* key,
+                              int fallback) const {
+    if (!obj.is_object() || !obj.contains(key)) return fallback;
+    return Integer(obj, path, key);
+  }
+
+  Result<bool> OptionalBoolean(const json& obj, const std::string& path, const char* key,
+                               bool fallback) const {
+    if (!obj.is_object() || !obj.contains(key)) return fallback;
+    if (!obj[key].is_boolean()) return Fail(path + "." + key, "expected true or false");
+    return obj[key].get<bool>();
+  }
+
+  // Members of `obj` not in `known` are errors (typos must not pass silently).
+  Status OnlyKnown(const json& obj, const std::string& path,
+                   std::initializer_list<std::string_view> known) const {
+    if (!obj.is_object()) return Fail(path, "expected an object");
+    for (const auto& [key, value] : obj.items()) {
+      bool found = false;
+      for (std::string_view k : known) found = found || k == key;
+      if (!found) return Fail(path.empty() ? key : path + "." + key, "unknown member");
+    }
+    return {};
+  }
+
   std::string OptionalString(const json& obj, const char* key) const {
     if (obj.is_object() && obj.contains(key) && obj[key].is_string()) {
       return obj[key].get<std::string>();
@@ -92,4 +120,4 @@ class Reader {
 // NaN and infinities become null (JSON has no spelling for them).
 inline json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-}  // namespace probecal::calibration::json_support
+}  // namespace probecal::json_support
