@@ -5,5 +5,6 @@ target_sources(probecal_traverse PRIVATE
   channel_map.cpp
   pitch_yaw_traverse.cpp
   probe_in_tunnel.cpp
+  rig_config.cpp
   traverse_kinematics.cpp
 )
