@@ -14,9 +14,9 @@ bool SteadyClock::SleepFor(Nanoseconds d, std::stop_token stop) {
   std::mutex m;
   std::condition_variable_any cv;
   std::unique_lock lock(m);
-  // Returns true only if the stop was requested before the time ran out.
-  const bool stopped = cv.wait_for(lock, stop, d, [] { return false; });
-  return !stopped && !stop.stop_requested();
+  // The predicate never holds: the wait ends when the time is up or a stop is requested.
+  cv.wait_for(lock, stop, d, [] { return false; });
+  return !stop.stop_requested();
 }
 
 bool VirtualClock::SleepFor(Nanoseconds d, std::stop_token stop) {
