@@ -80,8 +80,8 @@ class FakeMotionController final : public MotionController {
     s.position_steps = std::llround(p);
     s.moving = mo.stalled || clock_->Now() < mo.t1;
     s.homed = mo.homed;
-    if (!std::isnan(mo.limit_at) && ((mo.target - mo.limit_at) * (mo.start - mo.limit_at) < 0 ||
-                                     mo.limit_hit)) {
+    if (!std::isnan(mo.limit_at) &&
+        ((mo.target - mo.limit_at) * (mo.start - mo.limit_at) < 0 || mo.limit_hit)) {
       s.limit_positive = mo.target > mo.limit_at;
       s.limit_negative = !s.limit_positive;
       s.moving = false;

@@ -112,8 +112,8 @@ TEST(CalibrationReplayProbe, ReproducesTheProbeItWasBuiltFrom) {
   ASSERT_TRUE(replay) << replay.error().ToString();
   for (double a : {-13.3, 0.7, 9.1}) {
     for (double b : {-17.9, 2.2, 11.6}) {
-      const HolePressures got = (*replay)->Coefficients(
-          FlowAngles{units::DegToRad(a), units::DegToRad(b)});
+      const HolePressures got =
+          (*replay)->Coefficients(FlowAngles{units::DegToRad(a), units::DegToRad(b)});
       const HolePressures want = truth.PressuresDeg(a, b, 1.0, 0.0);
       EXPECT_NEAR(got.centre, want.centre, 2e-4);
       EXPECT_NEAR(got.down, want.down, 2e-4);

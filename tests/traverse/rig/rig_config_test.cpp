@@ -11,7 +11,8 @@
 namespace probecal::traverse {
 namespace {
 
-const std::string kExample = std::string(PROBECAL_SOURCE_DIR) + "/resources/rigs/lab-vxm-dsa3217.json";
+const std::string kExample =
+    std::string(PROBECAL_SOURCE_DIR) + "/resources/rigs/lab-vxm-dsa3217.json";
 
 TEST(RigConfig, BundledExampleReadsAndRoundTrips) {
   auto c = ReadRigConfig(kExample);

@@ -16,7 +16,8 @@ using units::RadToDeg;
 // Independent reference: attitude from axis rotations (z down: +yaw turns the nose right, +pitch
 // about y raises it), relative velocity U x_tunnel seen in probe axes.
 FlowAngles Reference(StageOrder order, double theta_deg, double psi_deg) {
-  const Eigen::Matrix3d rz = Eigen::AngleAxisd(DegToRad(psi_deg), Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Matrix3d rz =
+      Eigen::AngleAxisd(DegToRad(psi_deg), Eigen::Vector3d::UnitZ()).matrix();
   const Eigen::Matrix3d ry =
       Eigen::AngleAxisd(DegToRad(theta_deg), Eigen::Vector3d::UnitY()).matrix();
   const Eigen::Matrix3d attitude = order == StageOrder::kYawOuter ? rz * ry : ry * rz;

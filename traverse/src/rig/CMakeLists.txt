@@ -5,6 +5,8 @@ target_sources(probecal_traverse PRIVATE
   channel_map.cpp
   pitch_yaw_traverse.cpp
   probe_in_tunnel.cpp
+  rig.cpp
   rig_config.cpp
+  simulated_rig.cpp
   traverse_kinematics.cpp
 )

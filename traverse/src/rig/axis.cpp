@@ -24,7 +24,8 @@ Status AxisConfig::Validate() const {
   }
   if (!(min_deg < max_deg)) return bad("soft limits need min_deg < max_deg");
   if (!std::isfinite(home_deg)) return bad("home_deg must be finite");
-  if (!(speed_deg_s > 0.0) || !(accel_deg_s2 > 0.0)) return bad("speed and acceleration must be > 0");
+  if (!(speed_deg_s > 0.0) || !(accel_deg_s2 > 0.0))
+    return bad("speed and acceleration must be > 0");
   if (!(backlash_deg >= 0.0)) return bad("backlash_deg must be >= 0");
   if (!(timeout_factor >= 1.0) || !(timeout_margin_s >= 0.0)) {
     return bad("timeout_factor must be >= 1 and timeout_margin_s >= 0");
@@ -47,7 +48,8 @@ Axis::Axis(AxisConfig config, MotionController& controller, std::shared_ptr<Cloc
     : config_(std::move(config)), controller_(&controller), clock_(std::move(clock)) {}
 
 std::int64_t Axis::StepsFor(double deg) const {
-  return static_cast<std::int64_t>(std::llround((deg - config_.home_deg) * config_.steps_per_degree));
+  return static_cast<std::int64_t>(
+      std::llround((deg - config_.home_deg) * config_.steps_per_degree));
 }
 
 double Axis::DegreesFor(std::int64_t steps) const {
@@ -76,7 +78,7 @@ Status Axis::Home(std::stop_token stop) {
   homed_ = false;
   if (auto ok = controller_->Home(config_.motor); !ok) return ok;
   const double travel_steps = config_.home_travel_deg * config_.steps_per_degree;
-  if (auto ok = WaitForStandstill(0, PlannedSeconds(travel_steps), true, stop); !ok) return ok;
+  if (auto ok = WaitForStandstill(0, PlannedSeconds(travel_steps), 0, stop); !ok) return ok;
   auto st = controller_->QueryStatus(config_.motor);
   if (!st) return std::unexpected(st.error());
   if (!st->homed) return std::unexpected(Fault("reference run ended without the home switch"));
@@ -103,8 +105,8 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
   const std::int64_t backlash = std::llround(config_.backlash_deg * config_.steps_per_degree);
   // Approach from below: a target below the current position is first overshot downwards.
   const bool from_below = config_.approach == ApproachSide::kFromBelow;
-  const bool overshoot = backlash > 0 && (from_below ? target < st->position_steps
-                                                     : target > st->position_steps);
+  const bool overshoot =
+      backlash > 0 && (from_below ? target < st->position_steps : target > st->position_steps);
   if (overshoot) {
     const std::int64_t via = from_below ? target - backlash : target + backlash;
     if (auto ok = MoveToSteps(via, stop); !ok) return ok;
@@ -125,11 +127,12 @@ Status Axis::MoveToSteps(std::int64_t steps, std::stop_token stop) {
   const double distance = static_cast<double>(steps - st->position_steps);
   if (distance == 0.0) return {};
   if (auto ok = controller_->MoveAbsolute(config_.motor, steps); !ok) return ok;
-  return WaitForStandstill(steps, PlannedSeconds(distance), false, stop);
+  return WaitForStandstill(steps, PlannedSeconds(distance), distance > 0.0 ? 1 : -1, stop);
 }
 
-Status Axis::WaitForStandstill(std::int64_t target, double planned_s, bool homing,
+Status Axis::WaitForStandstill(std::int64_t target, double planned_s, int direction,
                                std::stop_token stop) {
+  const bool homing = direction == 0;
   const double timeout_s = config_.timeout_factor * planned_s + config_.timeout_margin_s;
   const Nanoseconds deadline = clock_->Now() + FromSeconds(timeout_s);
   const Nanoseconds poll = FromSeconds(config_.poll_interval_s);
@@ -141,14 +144,16 @@ Status Axis::WaitForStandstill(std::int64_t target, double planned_s, bool homin
     }
     if (st->fault_code != 0) {
       homed_ = false;
-      return std::unexpected(Fault("controller fault " + std::to_string(st->fault_code) + ": " +
-                                   st->fault_text));
+      return std::unexpected(
+          Fault("controller fault " + std::to_string(st->fault_code) + ": " + st->fault_text));
     }
-    if (!homing && (st->limit_positive || st->limit_negative)) {
+    // A switch in the direction of travel is a fault; the one being left behind (e.g. the
+    // reference switch right after homing) is not.
+    const bool hit = (direction > 0 && st->limit_positive) || (direction < 0 && st->limit_negative);
+    if (hit) {
       homed_ = false;
-      return std::unexpected(Fault(std::string("limit switch ") +
-                                   (st->limit_positive ? "+" : "-") + " hit at " +
-                                   std::to_string(st->position_steps) + " steps"));
+      return std::unexpected(Fault(std::string("limit switch ") + (direction > 0 ? "+" : "-") +
+                                   " hit at " + std::to_string(st->position_steps) + " steps"));
     }
     if (!st->moving) {
       if (homing || st->position_steps == target) return {};
@@ -160,8 +165,8 @@ Status Axis::WaitForStandstill(std::int64_t target, double planned_s, bool homin
     if (clock_->Now() > deadline) {
       (void)controller_->Kill();
       homed_ = false;
-      return std::unexpected(Fault("no standstill within " + Fixed(timeout_s, 1) +
-                                   " s (stalled?); motors killed"));
+      return std::unexpected(
+          Fault("no standstill within " + Fixed(timeout_s, 1) + " s (stalled?); motors killed"));
     }
     clock_->SleepFor(poll);
   }
@@ -190,7 +195,8 @@ Status Axis::StopAndSettle() {
     }
     clock_->SleepFor(FromSeconds(config_.poll_interval_s));
   }
-  return std::unexpected(Error{ErrorCode::kCancelled, "axis " + config_.name + ": stopped on request",
+  return std::unexpected(Error{ErrorCode::kCancelled,
+                               "axis " + config_.name + ": stopped on request",
                                std::string(controller_->port()), 0, -1});
 }
 

@@ -8,7 +8,7 @@ namespace probecal::traverse {
 namespace {
 
 constexpr std::string_view kRoleNames[kChannelRoleCount] = {"P1",    "P2",     "P3", "P4",    "P5",
-                                                             "total", "static", "q",  "supply"};
+                                                            "total", "static", "q",  "supply"};
 
 }  // namespace
 
@@ -18,14 +18,14 @@ Result<ChannelRole> ParseChannelRole(std::string_view text) {
   for (int r = 0; r < kChannelRoleCount; ++r) {
     if (kRoleNames[r] == text) return static_cast<ChannelRole>(r);
   }
-  return MakeError(ErrorCode::kInvalidArgument,
-                   "unknown channel role '" + std::string(text) +
-                       "' (P1..P5, total, static, q, supply)");
+  return MakeError(ErrorCode::kInvalidArgument, "unknown channel role '" + std::string(text) +
+                                                    "' (P1..P5, total, static, q, supply)");
 }
 
 Status ChannelConversion::Validate() const {
   switch (kind) {
-    case Kind::kIdentity: return {};
+    case Kind::kIdentity:
+      return {};
     case Kind::kLinear:
       if (!(std::isfinite(gain) && gain != 0.0 && std::isfinite(offset))) {
         return MakeError(ErrorCode::kInvalidArgument, "linear conversion needs a finite gain != 0");
@@ -45,12 +45,14 @@ Status ChannelConversion::Validate() const {
 
 double ChannelConversion::ToPascal(double x, double supply) const {
   switch (kind) {
-    case Kind::kIdentity: return x;
-    case Kind::kLinear: return gain * (x - offset);
+    case Kind::kIdentity:
+      return x;
+    case Kind::kLinear:
+      return gain * (x - offset);
     case Kind::kRatiometric: {
       const double fraction = x / supply;
-      return p_min_pa + (fraction - low_fraction) / (high_fraction - low_fraction) *
-                            (p_max_pa - p_min_pa);
+      return p_min_pa +
+             (fraction - low_fraction) / (high_fraction - low_fraction) * (p_max_pa - p_min_pa);
     }
   }
   return x;
@@ -58,11 +60,13 @@ double ChannelConversion::ToPascal(double x, double supply) const {
 
 double ChannelConversion::FromPascal(double p, double supply) const {
   switch (kind) {
-    case Kind::kIdentity: return p;
-    case Kind::kLinear: return p / gain + offset;
+    case Kind::kIdentity:
+      return p;
+    case Kind::kLinear:
+      return p / gain + offset;
     case Kind::kRatiometric: {
-      const double f = low_fraction + (high_fraction - low_fraction) * (p - p_min_pa) /
-                                          (p_max_pa - p_min_pa);
+      const double f =
+          low_fraction + (high_fraction - low_fraction) * (p - p_min_pa) / (p_max_pa - p_min_pa);
       return std::clamp(f, 0.0, 1.0) * supply;  // a real output cannot leave the rails
     }
   }

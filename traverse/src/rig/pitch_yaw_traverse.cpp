@@ -44,10 +44,10 @@ Status PitchYawTraverse::Guard(Status outcome) {
 
 Status PitchYawTraverse::RefuseIfHalted() const {
   if (!halt_) return {};
-  return std::unexpected(Error{ErrorCode::kInvalidArgument,
-                               "traverse halted after a fault (" + halt_->message +
-                                   "); home it before moving",
-                               std::string(controller_->port()), 0, -1});
+  return std::unexpected(
+      Error{ErrorCode::kInvalidArgument,
+            "traverse halted after a fault (" + halt_->message + "); home it before moving",
+            std::string(controller_->port()), 0, -1});
 }
 
 Status PitchYawTraverse::Home(std::stop_token stop) {

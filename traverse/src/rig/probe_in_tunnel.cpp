@@ -79,8 +79,8 @@ void ProbeInTunnel::Sample(Nanoseconds t, std::span<double> out) {
   const double ts = ToSeconds(t);
   const double drift =
       1.0 + tunnel_.drift_fraction * std::sin(2.0 * std::numbers::pi * ts / tunnel_.drift_period_s);
-  const double q = tunnel_.dynamic_pressure_pa * drift *
-                   (1.0 + tunnel_.turbulence_fraction * gauss_(rng_));
+  const double q =
+      tunnel_.dynamic_pressure_pa * drift * (1.0 + tunnel_.turbulence_fraction * gauss_(rng_));
   const HolePressures c = probe_->Coefficients(FlowLocked());
   // Pressures against the transducers' reference, the tunnel static port.
   const double target_by_role[kChannelRoleCount] = {

@@ -40,14 +40,15 @@ Status Serial(const Reader& rd, const json& j, const std::string& path, SerialSe
   return {};
 }
 
-Result<AxisConfig> Axis(const Reader& rd, const json& j, const std::string& path, const char* name) {
+Result<AxisConfig> Axis(const Reader& rd, const json& j, const std::string& path,
+                        const char* name) {
   AxisConfig a;
   a.name = name;
-  if (auto ok = rd.OnlyKnown(j, path,
-                             {"motor", "steps_per_degree", "min_deg", "max_deg", "home_deg",
-                              "home_direction", "speed_deg_s", "accel_deg_s2", "backlash_deg",
-                              "approach", "timeout_factor", "timeout_margin_s", "poll_interval_s",
-                              "home_travel_deg"});
+  if (auto ok = rd.OnlyKnown(
+          j, path,
+          {"motor", "steps_per_degree", "min_deg", "max_deg", "home_deg", "home_direction",
+           "speed_deg_s", "accel_deg_s2", "backlash_deg", "approach", "timeout_factor",
+           "timeout_margin_s", "poll_interval_s", "home_travel_deg"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -70,12 +71,14 @@ Result<AxisConfig> Axis(const Reader& rd, const json& j, const std::string& path
     if (auto ok = Number(rd, j, path, key, *slot); !ok) return std::unexpected(ok.error());
   }
   const std::string dir = rd.OptionalString(j, "home_direction");
-  if (dir == "positive") a.home_direction = HomeDirection::kPositive;
+  if (dir == "positive")
+    a.home_direction = HomeDirection::kPositive;
   else if (!dir.empty() && dir != "negative") {
     return rd.Fail(path + ".home_direction", "expected negative or positive");
   }
   const std::string approach = rd.OptionalString(j, "approach");
-  if (approach == "from-above") a.approach = ApproachSide::kFromAbove;
+  if (approach == "from-above")
+    a.approach = ApproachSide::kFromAbove;
   else if (!approach.empty() && approach != "from-below") {
     return rd.Fail(path + ".approach", "expected from-below or from-above");
   }
@@ -86,8 +89,10 @@ Result<AxisConfig> Axis(const Reader& rd, const json& j, const std::string& path
 Result<ChannelConversion> Conversion(const Reader& rd, const json& j, const std::string& path) {
   ChannelConversion c;
   const std::string kind = rd.OptionalString(j, "kind");
-  if (kind == "linear") c.kind = ChannelConversion::Kind::kLinear;
-  else if (kind == "ratiometric") c.kind = ChannelConversion::Kind::kRatiometric;
+  if (kind == "linear")
+    c.kind = ChannelConversion::Kind::kLinear;
+  else if (kind == "ratiometric")
+    c.kind = ChannelConversion::Kind::kRatiometric;
   else if (!kind.empty() && kind != "identity") {
     return rd.Fail(path + ".kind", "expected identity, linear or ratiometric");
   }
@@ -130,8 +135,10 @@ Result<ChannelMap> Channels(const Reader& rd, const json& j, const std::string& 
 Result<TraverseSection> Traverse(const Reader& rd, const json& j) {
   TraverseSection t;
   const std::string controller = rd.OptionalString(j, "controller");
-  if (controller == "grbl") t.controller = ControllerKind::kGrbl;
-  else if (controller != "vxm") return rd.Fail("traverse.controller", "expected vxm or grbl");
+  if (controller == "grbl")
+    t.controller = ControllerKind::kGrbl;
+  else if (controller != "vxm")
+    return rd.Fail("traverse.controller", "expected vxm or grbl");
   auto port = rd.String(j, "traverse", "port");
   if (!port) return std::unexpected(port.error());
   t.port = *port;
@@ -161,9 +168,10 @@ Result<TraverseSection> Traverse(const Reader& rd, const json& j) {
       t.axes.kinematics.order = *o;
     }
     TraverseKinematics& km = t.axes.kinematics;
-    for (auto [slot, key] : {std::pair{&km.pitch_sign, "pitch_sign"}, std::pair{&km.yaw_sign, "yaw_sign"},
-                             std::pair{&km.pitch_zero_deg, "pitch_zero_deg"},
-                             std::pair{&km.yaw_zero_deg, "yaw_zero_deg"}}) {
+    for (auto [slot, key] :
+         {std::pair{&km.pitch_sign, "pitch_sign"}, std::pair{&km.yaw_sign, "yaw_sign"},
+          std::pair{&km.pitch_zero_deg, "pitch_zero_deg"},
+          std::pair{&km.yaw_zero_deg, "yaw_zero_deg"}}) {
       if (auto ok = Number(rd, k, "traverse.kinematics", key, *slot); !ok) {
         return std::unexpected(ok.error());
       }
@@ -176,14 +184,17 @@ Result<TraverseSection> Traverse(const Reader& rd, const json& j) {
 Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
   ScannerSection s;
   const std::string driver = rd.OptionalString(j, "driver");
-  if (driver == "streamer") s.driver = ScannerKind::kSerialStreamer;
-  else if (driver != "dsa3217") return rd.Fail("scanner.driver", "expected dsa3217 or streamer");
+  if (driver == "streamer")
+    s.driver = ScannerKind::kSerialStreamer;
+  else if (driver != "dsa3217")
+    return rd.Fail("scanner.driver", "expected dsa3217 or streamer");
   auto port = rd.String(j, "scanner", "port");
   if (!port) return std::unexpected(port.error());
   s.port = *port;
   s.serial.baud = 115200;
   if (auto ok = Serial(rd, j, "scanner", s.serial); !ok) return std::unexpected(ok.error());
-  if (auto ok = Number(rd, j, "scanner", "rate_hz", s.rate_hz); !ok) return std::unexpected(ok.error());
+  if (auto ok = Number(rd, j, "scanner", "rate_hz", s.rate_hz); !ok)
+    return std::unexpected(ok.error());
   auto block = rd.OptionalInteger(j, "scanner", "block_frames", static_cast<int>(s.block_frames));
   auto avg = rd.OptionalInteger(j, "scanner", "averaging", s.averaging);
   auto timeout = rd.OptionalInteger(j, "scanner", "reply_timeout_ms", s.reply_timeout_ms);
@@ -204,20 +215,21 @@ Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
 }
 
 json AxisJson(const AxisConfig& a) {
-  return {{"motor", a.motor},
-          {"steps_per_degree", a.steps_per_degree},
-          {"min_deg", a.min_deg},
-          {"max_deg", a.max_deg},
-          {"home_deg", a.home_deg},
-          {"home_direction", a.home_direction == HomeDirection::kPositive ? "positive" : "negative"},
-          {"speed_deg_s", a.speed_deg_s},
-          {"accel_deg_s2", a.accel_deg_s2},
-          {"backlash_deg", a.backlash_deg},
-          {"approach", a.approach == ApproachSide::kFromAbove ? "from-above" : "from-below"},
-          {"timeout_factor", a.timeout_factor},
-          {"timeout_margin_s", a.timeout_margin_s},
-          {"poll_interval_s", a.poll_interval_s},
-          {"home_travel_deg", a.home_travel_deg}};
+  return {
+      {"motor", a.motor},
+      {"steps_per_degree", a.steps_per_degree},
+      {"min_deg", a.min_deg},
+      {"max_deg", a.max_deg},
+      {"home_deg", a.home_deg},
+      {"home_direction", a.home_direction == HomeDirection::kPositive ? "positive" : "negative"},
+      {"speed_deg_s", a.speed_deg_s},
+      {"accel_deg_s2", a.accel_deg_s2},
+      {"backlash_deg", a.backlash_deg},
+      {"approach", a.approach == ApproachSide::kFromAbove ? "from-above" : "from-below"},
+      {"timeout_factor", a.timeout_factor},
+      {"timeout_margin_s", a.timeout_margin_s},
+      {"poll_interval_s", a.poll_interval_s},
+      {"home_travel_deg", a.home_travel_deg}};
 }
 
 json ConversionJson(const ChannelConversion& c) {
@@ -233,8 +245,11 @@ json ConversionJson(const ChannelConversion& c) {
 }
 
 json SerialJson(const SerialSettings& s) {
-  return {{"baud", s.baud}, {"data_bits", s.data_bits}, {"parity", std::string(1, s.parity)},
-          {"stop_bits", s.stop_bits}, {"exclusive", s.exclusive}};
+  return {{"baud", s.baud},
+          {"data_bits", s.data_bits},
+          {"parity", std::string(1, s.parity)},
+          {"stop_bits", s.stop_bits},
+          {"exclusive", s.exclusive}};
 }
 
 }  // namespace
@@ -273,8 +288,8 @@ Result<RigConfig> ParseRigConfig(std::string_view bytes, std::string_view source
   auto version = rd.Integer(doc, "", "schema_version");
   if (!version) return std::unexpected(version.error());
   if (*version != kVersion) return rd.Fail("schema_version", "unsupported version");
-  if (auto ok = rd.OnlyKnown(doc, "", {"schema", "schema_version", "name", "traverse", "scanner",
-                                        "ambient"});
+  if (auto ok = rd.OnlyKnown(
+          doc, "", {"schema", "schema_version", "name", "traverse", "scanner", "ambient"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -292,9 +307,10 @@ Result<RigConfig> ParseRigConfig(std::string_view bytes, std::string_view source
   c.scanner = *s;
   if (doc.contains("ambient")) {
     const json& a = doc["ambient"];
-    for (auto [slot, key] : {std::pair{&c.ambient.pressure_pa, "pressure_pa"},
-                             std::pair{&c.ambient.temperature_k, "temperature_k"},
-                             std::pair{&c.ambient.relative_humidity_pct, "relative_humidity_pct"}}) {
+    for (auto [slot, key] :
+         {std::pair{&c.ambient.pressure_pa, "pressure_pa"},
+          std::pair{&c.ambient.temperature_k, "temperature_k"},
+          std::pair{&c.ambient.relative_humidity_pct, "relative_humidity_pct"}}) {
       if (auto ok = Number(rd, a, "ambient", key, *slot); !ok) return std::unexpected(ok.error());
     }
   }
@@ -318,17 +334,18 @@ std::string WriteRigConfig(const RigConfig& c) {
   }
   const TraverseKinematics& k = c.traverse.axes.kinematics;
   json traverse = SerialJson(c.traverse.serial);
-  traverse.update({{"controller", std::string(ToString(c.traverse.controller))},
-                   {"port", c.traverse.port},
-                   {"reply_timeout_ms", c.traverse.reply_timeout_ms},
-                   {"kinematics",
-                    {{"order", std::string(ToString(k.order))},
-                     {"pitch_sign", k.pitch_sign},
-                     {"yaw_sign", k.yaw_sign},
-                     {"pitch_zero_deg", k.pitch_zero_deg},
-                     {"yaw_zero_deg", k.yaw_zero_deg}}},
-                   {"axes", {{"pitch", AxisJson(c.traverse.axes.pitch)},
-                             {"yaw", AxisJson(c.traverse.axes.yaw)}}}});
+  traverse.update(
+      {{"controller", std::string(ToString(c.traverse.controller))},
+       {"port", c.traverse.port},
+       {"reply_timeout_ms", c.traverse.reply_timeout_ms},
+       {"kinematics",
+        {{"order", std::string(ToString(k.order))},
+         {"pitch_sign", k.pitch_sign},
+         {"yaw_sign", k.yaw_sign},
+         {"pitch_zero_deg", k.pitch_zero_deg},
+         {"yaw_zero_deg", k.yaw_zero_deg}}},
+       {"axes",
+        {{"pitch", AxisJson(c.traverse.axes.pitch)}, {"yaw", AxisJson(c.traverse.axes.yaw)}}}});
   json scanner = SerialJson(c.scanner.serial);
   scanner.update({{"driver", std::string(ToString(c.scanner.driver))},
                   {"port", c.scanner.port},

@@ -14,8 +14,8 @@ std::string_view ToString(StageOrder order) {
 Result<StageOrder> ParseStageOrder(std::string_view text) {
   if (text == "yaw-outer") return StageOrder::kYawOuter;
   if (text == "pitch-outer") return StageOrder::kPitchOuter;
-  return MakeError(ErrorCode::kInvalidArgument, "stage order '" + std::string(text) +
-                                                    "' (expected yaw-outer or pitch-outer)");
+  return MakeError(ErrorCode::kInvalidArgument,
+                   "stage order '" + std::string(text) + "' (expected yaw-outer or pitch-outer)");
 }
 
 Status TraverseKinematics::Validate() const {

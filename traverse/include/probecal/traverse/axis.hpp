@@ -31,10 +31,10 @@ struct AxisConfig {
   double accel_deg_s2 = 20.0;
   double backlash_deg = 0.0;  // overshoot beyond the target before approaching it
   ApproachSide approach = ApproachSide::kFromBelow;
-  double timeout_factor = 1.5;     // motion timeout = factor * planned time + margin
+  double timeout_factor = 1.5;  // motion timeout = factor * planned time + margin
   double timeout_margin_s = 2.0;
   double poll_interval_s = 0.05;
-  double home_travel_deg = 60.0;   // farthest the reference run may have to travel
+  double home_travel_deg = 60.0;  // farthest the reference run may have to travel
 
   [[nodiscard]] Status Validate() const;
   [[nodiscard]] MotorSettings Motor() const;
@@ -71,7 +71,8 @@ class Axis {
  private:
   // Moves to `steps` and waits until the motor stands there; `what` names the move in errors.
   Status MoveToSteps(std::int64_t steps, std::stop_token stop);
-  Status WaitForStandstill(std::int64_t target, double timeout_s, bool homing,
+  // direction: +1 / -1 the sense of the move, 0 a reference run.
+  Status WaitForStandstill(std::int64_t target, double planned_s, int direction,
                            std::stop_token stop);
   // Decelerating stop on request, then waits (bounded) for standstill; returns kCancelled.
   Status StopAndSettle();
