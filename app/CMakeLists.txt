@@ -5,10 +5,13 @@ add_executable(probecal
   cmd_apply.cpp
   cmd_export.cpp
   cmd_fit.cpp
+  cmd_rig.cpp
+  cmd_simulate_rig.cpp
   cmd_survey.cpp
   fit_options.cpp
 )
-target_link_libraries(probecal PRIVATE probecal::calibration probecal::core Qt6::Core
+target_link_libraries(probecal PRIVATE probecal::calibration probecal::traverse
+                                       probecal::core Qt6::Core
                                        nlohmann_json::nlohmann_json)
 target_compile_definitions(probecal PRIVATE PROBECAL_VERSION="${PROJECT_VERSION}")
 probecal_target_defaults(probecal)

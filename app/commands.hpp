@@ -10,5 +10,7 @@ int RunFit(const QStringList& arguments);
 int RunApply(const QStringList& arguments);
 int RunSurvey(const QStringList& arguments);
 int RunPcfExport(const QStringList& arguments);
+int RunRig(const QStringList& arguments);
+int RunSimulateRig(const QStringList& arguments);
 
 }  // namespace probecal::app

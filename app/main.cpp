@@ -18,6 +18,8 @@ constexpr const char* kUsage =
     "  apply       apply a calibration file to a table of hole pressures\n"
     "  survey      fit and validate every PCF file below a folder; fleet statistics\n"
     "  pcf-export  write the points of a PCF file as an apply input table\n"
+    "  rig         bench checks of a rig: status, home, move, sample (--simulated: no hardware)\n"
+    "  simulate-rig  run the simulated rig on pseudo-terminals/TCP for other programs\n"
     "  version     print the version\n";
 
 }  // namespace
@@ -42,6 +44,8 @@ int main(int argc, char** argv) {
   if (command == QStringLiteral("apply")) return RunApply(args);
   if (command == QStringLiteral("survey")) return RunSurvey(args);
   if (command == QStringLiteral("pcf-export")) return RunPcfExport(args);
+  if (command == QStringLiteral("rig")) return RunRig(args);
+  if (command == QStringLiteral("simulate-rig")) return RunSimulateRig(args);
   std::fprintf(stderr, "probecal: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
   return kExitBadInput;
 }

@@ -13,3 +13,11 @@ add_test(NAME cli.survey_multispeed
   COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328
           --train-mach 0.10,0.20 --test-mach 0.15 --median-angle-limit 0.06
           --median-q-limit 0.007)
+
+# Issue #3: `probecal rig` and `probecal simulate-rig`.
+probecal_add_gtest(probecal_rig_cli_tests
+  SOURCES rig_cli_test.cpp
+  LIBS probecal::traverse probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_rig_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
+                                                          PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(probecal_rig_cli_tests probecal)

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_fixture.hpp"
 #include "probecal/calibration/pressure_table.hpp"
 #include "probecal/core/delimited_text.hpp"
 #include "probecal/core/file_io.hpp"
@@ -22,46 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using probecal::cli_test::Cli;
+using probecal::cli_test::CommandResult;
+
 const std::string kPcf = std::string(PROBECAL_TEST_DATA_DIR) +
                          "/calibration/aeroprobe-nasa-16328/16328-11/16328-11_M150.csv";
-
-struct CommandResult {
-  int code = -1;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("probecal-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult Probecal(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + PROBECAL_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CommandResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = probecal::ReadFileBytes(out).value_or("");
-    r.err = probecal::ReadFileBytes(err).value_or("");
-    return r;
-  }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-  }
-
-  fs::path dir_;
-};
 
 TEST_F(Cli, FitJsonSummary) {
   const CommandResult r = Probecal("fit --pcf '" + kPcf + "' --json -o '" + Path("cal.json") + "'");

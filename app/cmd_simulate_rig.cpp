@@ -1,0 +1,155 @@
+// probecal simulate-rig: the simulated rig as a separate process on real time, for trying the
+// software (GUI, `probecal rig`, sweeps) without hardware. The controller listens on a
+// pseudo-terminal and the scanner on a pty or loopback TCP; the ports are printed and, with
+// --write-config, a rig configuration pointing at them is written for the other programs.
+// The probe is the potential-flow hemisphere or a real probe replayed from an Aeroprobe PCF file.
+#include <QCommandLineParser>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "probecal/calibration/pcf_reader.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/flow_angles.hpp"
+#include "probecal/core/probe.hpp"
+#include "probecal/core/units.hpp"
+#include "probecal/traverse/rig_config.hpp"
+#include "probecal/traverse/simulated_rig.hpp"
+
+namespace probecal::app {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSignal(int /*signal*/) { g_interrupted = true; }
+
+// (P_hole - Ps)/q by role from the calibration points of a PCF file (q = Pt - Ps there).
+Result<std::shared_ptr<const traverse::ProbeModel>> ReplayProbe(const std::string& path) {
+  auto pcf = calibration::ReadPcfFile(path);
+  if (!pcf) return std::unexpected(pcf.error());
+  const PortMap ports = PortMap::AeroprobeStandard();
+  std::vector<traverse::ReplayPoint> points;
+  for (const calibration::PcfPoint& p : pcf->calibration) {
+    if (!(p.total_pa > 0.0)) {
+      return MakeError(ErrorCode::kParse,
+                       path + ":" + std::to_string(p.line) + ": the reference Pt is not positive");
+    }
+    const FlowAngles a =
+        FlowAnglesFromConeRoll(ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
+    auto c = [&](int hole) { return p.port_pa[hole - 1] / p.total_pa; };
+    points.push_back({units::RadToDeg(a.alpha_rad), units::RadToDeg(a.beta_rad),
+                      HolePressures{c(ports.centre), c(ports.right), c(ports.left), c(ports.down),
+                                    c(ports.up)}});
+  }
+  auto probe = traverse::CalibrationReplayProbe::FromPoints(
+      points, pcf->serial.empty() ? path : "PCF " + pcf->serial);
+  if (!probe) return std::unexpected(probe.error());
+  return std::shared_ptr<const traverse::ProbeModel>(std::move(*probe));
+}
+
+}  // namespace
+
+int RunSimulateRig(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Run the simulated rig (controller + scanner + probe in a tunnel) on real time until "
+      "interrupted or --duration has passed; prints the ports."));
+  parser.addOption({QStringLiteral("controller"), QStringLiteral("vxm (default) or grbl."),
+                    QStringLiteral("KIND"), QStringLiteral("vxm")});
+  parser.addOption({QStringLiteral("scanner"), QStringLiteral("dsa3217 (default) or streamer."),
+                    QStringLiteral("KIND"), QStringLiteral("dsa3217")});
+  parser.addOption({QStringLiteral("config"),
+                    QStringLiteral("Simulate this rig configuration (ports are replaced)."),
+                    QStringLiteral("RIG.json")});
+  parser.addOption({QStringLiteral("probe"),
+                    QStringLiteral("hemisphere (default) or an Aeroprobe PCF file to replay."),
+                    QStringLiteral("PROBE"), QStringLiteral("hemisphere")});
+  parser.addOption({QStringLiteral("q"), QStringLiteral("Tunnel dynamic pressure, Pa (600)."),
+                    QStringLiteral("PA"), QStringLiteral("600")});
+  parser.addOption({QStringLiteral("write-config"),
+                    QStringLiteral("Write the rig configuration with the simulators' ports here."),
+                    QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("duration"),
+                    QStringLiteral("Stop after this many seconds (default: until interrupted)."),
+                    QStringLiteral("S")});
+  int exit_code = kExitOk;
+  if (!ParseOrExplain(parser, arguments, exit_code)) return exit_code;
+
+  traverse::SimulatedRigOptions options;
+  if (parser.isSet(QStringLiteral("config"))) {
+    auto rig = traverse::ReadRigConfig(parser.value(QStringLiteral("config")).toStdString());
+    if (!rig) return Fail("simulate-rig", rig.error());
+    options.rig = *rig;
+  } else {
+    const QString c = parser.value(QStringLiteral("controller"));
+    const QString s = parser.value(QStringLiteral("scanner"));
+    if (c != QStringLiteral("vxm") && c != QStringLiteral("grbl")) {
+      return FailUsage("simulate-rig", QStringLiteral("--controller must be vxm or grbl"));
+    }
+    if (s != QStringLiteral("dsa3217") && s != QStringLiteral("streamer")) {
+      return FailUsage("simulate-rig", QStringLiteral("--scanner must be dsa3217 or streamer"));
+    }
+    options.rig = traverse::DefaultSimulatedRigConfig(
+        c == QStringLiteral("grbl") ? traverse::ControllerKind::kGrbl
+                                    : traverse::ControllerKind::kVxm,
+        s == QStringLiteral("streamer") ? traverse::ScannerKind::kSerialStreamer
+                                        : traverse::ScannerKind::kDsa3217);
+  }
+  auto q = ParseNumberList(parser.value(QStringLiteral("q")), "--q");
+  if (!q || q->size() != 1 || !((*q)[0] > 0.0)) {
+    return FailUsage("simulate-rig", QStringLiteral("--q must be one positive number (Pa)"));
+  }
+  options.tunnel.dynamic_pressure_pa = (*q)[0];
+  double duration_s = -1.0;
+  if (parser.isSet(QStringLiteral("duration"))) {
+    auto d = ParseNumberList(parser.value(QStringLiteral("duration")), "--duration");
+    if (!d || d->size() != 1 || !((*d)[0] >= 0.0)) {
+      return FailUsage("simulate-rig", QStringLiteral("--duration must be seconds >= 0"));
+    }
+    duration_s = (*d)[0];
+  }
+  const QString probe = parser.value(QStringLiteral("probe"));
+  if (probe != QStringLiteral("hemisphere")) {
+    auto replay = ReplayProbe(probe.toStdString());
+    if (!replay) return Fail("simulate-rig", replay.error());
+    options.probe = *replay;
+  }
+
+  auto clock = std::make_shared<SteadyClock>();
+  auto sim = traverse::SimulatedRig::Start(options, clock);
+  if (!sim) return Fail("simulate-rig", sim.error(), kExitFailure);
+  const traverse::RigConfig& config = (*sim)->config();
+  if (parser.isSet(QStringLiteral("write-config"))) {
+    const std::string path = parser.value(QStringLiteral("write-config")).toStdString();
+    if (auto ok = WriteFileAtomically(path, traverse::WriteRigConfig(config)); !ok) {
+      return Fail("simulate-rig", ok.error(), kExitFailure);
+    }
+  }
+  std::printf("SIMULATED rig '%s' (probe: %s)\n", config.name.c_str(),
+              options.probe ? options.probe->name().c_str() : "potential-flow hemisphere");
+  std::printf("controller %s: %s\n", std::string(ToString(config.traverse.controller)).c_str(),
+              config.traverse.port.c_str());
+  std::printf("scanner    %s: %s\n", std::string(ToString(config.scanner.driver)).c_str(),
+              config.scanner.port.c_str());
+  std::printf("ready\n");
+  std::fflush(stdout);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const auto start = std::chrono::steady_clock::now();
+  while (!g_interrupted) {
+    if (duration_s >= 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+            duration_s) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  (*sim)->Stop();
+  return kExitOk;
+}
+
+}  // namespace probecal::app
