@@ -3,12 +3,17 @@
 // pseudo-terminal and the scanner on a pty or loopback TCP; the ports are printed and, with
 // --write-config, a rig configuration pointing at them is written for the other programs.
 // The probe is the potential-flow hemisphere or a real probe replayed from an Aeroprobe PCF file.
+// Faults are injected on command through a console on stdin (fault KIND [MOTOR], clear, quit).
 #include <QCommandLineParser>
 
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <thread>
+#include <sstream>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -48,6 +53,40 @@ Result<std::shared_ptr<const traverse::ProbeModel>> ReplayProbe(const std::strin
       points, pcf->serial.empty() ? path : "PCF " + pcf->serial);
   if (!probe) return std::unexpected(probe.error());
   return std::shared_ptr<const traverse::ProbeModel>(std::move(*probe));
+}
+
+// One line of the fault console on stdin: "fault KIND [MOTOR]" (KIND: no-reply, garbage,
+// disconnect, limit, stall, estop), "clear", "quit". Returns false on "quit".
+bool HandleConsoleLine(traverse::SimulatedRig& sim, const std::string& line) {
+  static constexpr std::pair<const char*, traverse::RigFault> kFaults[] = {
+      {"no-reply", traverse::RigFault::kNoReply},      {"garbage", traverse::RigFault::kGarbage},
+      {"disconnect", traverse::RigFault::kDisconnect}, {"limit", traverse::RigFault::kLimitTrip},
+      {"stall", traverse::RigFault::kStall},           {"estop", traverse::RigFault::kEStop}};
+  std::istringstream in(line);
+  std::string word, kind;
+  int motor = 1;
+  in >> word;
+  if (word.empty()) return true;
+  if (word == "quit") return false;
+  if (word == "clear") {
+    sim.ClearFaults();
+    std::printf("ok clear\n");
+  } else if (word == "fault" && (in >> kind)) {
+    if (!(in >> motor)) motor = 1;
+    const auto* f = std::find_if(std::begin(kFaults), std::end(kFaults),
+                                 [&](const auto& e) { return kind == e.first; });
+    if (f == std::end(kFaults) || motor < 1 || motor > 4) {
+      std::printf("error: unknown fault '%s' (no-reply garbage disconnect limit stall estop)\n",
+                  kind.c_str());
+    } else {
+      sim.InjectFault(f->second, motor);
+      std::printf("ok fault %s motor %d\n", f->first, motor);
+    }
+  } else {
+    std::printf("error: commands are: fault KIND [MOTOR] | clear | quit\n");
+  }
+  std::fflush(stdout);
+  return true;
 }
 
 }  // namespace
@@ -134,19 +173,37 @@ int RunSimulateRig(const QStringList& arguments) {
               config.traverse.port.c_str());
   std::printf("scanner    %s: %s\n", std::string(ToString(config.scanner.driver)).c_str(),
               config.scanner.port.c_str());
+  std::printf(
+      "fault console on stdin: fault no-reply|garbage|disconnect|limit|stall|estop "
+      "[MOTOR] | clear | quit\n");
   std::printf("ready\n");
   std::fflush(stdout);
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto start = std::chrono::steady_clock::now();
+  bool console = true;  // stdin: the fault console, until it closes
+  std::string pending;
   while (!g_interrupted) {
     if (duration_s >= 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
             duration_s) {
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&in, console ? 1 : 0, 50) <= 0 || (in.revents & (POLLIN | POLLHUP)) == 0) continue;
+    char buffer[256];
+    const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);
+    if (n <= 0) {
+      console = false;  // closed or /dev/null: keep serving until the duration or a signal
+      continue;
+    }
+    pending.append(buffer, static_cast<std::size_t>(n));
+    for (std::size_t eol; (eol = pending.find('\n')) != std::string::npos;) {
+      const std::string line = pending.substr(0, eol);
+      pending.erase(0, eol + 1);
+      if (!HandleConsoleLine(**sim, line)) g_interrupted = true;
+    }
   }
   (*sim)->Stop();
   return kExitOk;

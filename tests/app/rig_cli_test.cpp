@@ -108,30 +108,44 @@ TEST_F(Cli, SimulateRigWritesAConfigurationThatPointsAtItsPorts) {
   EXPECT_NE(missing.err.find("nothere.csv"), std::string::npos);
 }
 
-// Two processes, as in the lab: simulate-rig serves, rig connects through the written config.
+// Two processes, as in the lab: simulate-rig serves, rig connects through the written config;
+// faults are injected through simulate-rig's console on stdin.
 TEST_F(Cli, RigTalksToASimulateRigProcess) {
-  int pipe_fd[2];
-  ASSERT_EQ(::pipe(pipe_fd), 0);
+  int to_child[2], from_child[2];
+  ASSERT_EQ(::pipe(to_child), 0);
+  ASSERT_EQ(::pipe(from_child), 0);
   const std::string config = Path("sim.json");
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    ::dup2(pipe_fd[1], STDOUT_FILENO);
-    ::close(pipe_fd[0]);
+    ::dup2(to_child[0], STDIN_FILENO);
+    ::dup2(from_child[1], STDOUT_FILENO);
+    ::close(to_child[1]);
+    ::close(from_child[0]);
     ::execl(PROBECAL_EXE, PROBECAL_EXE, "simulate-rig", "--write-config", config.c_str(),
             "--duration", "120", static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  ::close(pipe_fd[1]);
-  // Block until the server says it is ready (it writes the config before that line).
-  FILE* out = ::fdopen(pipe_fd[0], "r");
-  std::string text;
-  char line[512];
-  while (std::fgets(line, sizeof line, out) != nullptr) {
-    text += line;
-    if (std::string(line) == "ready\n") break;
-  }
-  ASSERT_NE(text.find("ready"), std::string::npos) << text;
+  ::close(to_child[0]);
+  ::close(from_child[1]);
+  FILE* out = ::fdopen(from_child[0], "r");
+  FILE* in = ::fdopen(to_child[1], "w");
+  // Blocks until the line arrives (every line is flushed by the server); no sleeps.
+  auto read_until = [&](const std::string& prefix) {
+    std::string text;
+    char line[512];
+    while (std::fgets(line, sizeof line, out) != nullptr) {
+      text += line;
+      if (std::string(line).rfind(prefix, 0) == 0) break;
+    }
+    return text;
+  };
+  auto console = [&](const std::string& command) {
+    std::fputs((command + "\n").c_str(), in);
+    std::fflush(in);
+    return read_until("ok");
+  };
+  ASSERT_NE(read_until("ready").find("ready"), std::string::npos);
   for (int session = 0; session < 2; ++session) {  // the server accepts a new client each time
     const CommandResult r = Probecal("rig --config '" + config + "' --json status");
     ASSERT_EQ(r.code, 0) << r.err;
@@ -140,6 +154,43 @@ TEST_F(Cli, RigTalksToASimulateRigProcess) {
     // A fresh connection never trusts an earlier homing.
     EXPECT_FALSE(lines[0]["status"]["pitch"]["homed"].get<bool>());
   }
+  EXPECT_NE(console("fault no-reply").find("ok fault no-reply"), std::string::npos);
+  const auto port = probecal::traverse::ReadRigConfig(config).value().traverse.port;
+  const CommandResult silent = Probecal("rig --config '" + config + "' status");
+  EXPECT_EQ(silent.code, 1);
+  EXPECT_NE(silent.err.find(port.substr(port.find(':') + 1)), std::string::npos) << silent.err;
+  EXPECT_NE(console("clear").find("ok clear"), std::string::npos);
+  EXPECT_EQ(Probecal("rig --config '" + config + "' status").code, 0);
+  std::fputs("quit\n", in);
+  std::fclose(in);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::fclose(out);
+}
+
+// SIGTERM stops the server cleanly (bounded shutdown, exit code 0).
+TEST_F(Cli, SimulateRigStopsOnSigterm) {
+  int from_child[2];
+  ASSERT_EQ(::pipe(from_child), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(from_child[1], STDOUT_FILENO);
+    ::close(from_child[0]);
+    ::execl(PROBECAL_EXE, PROBECAL_EXE, "simulate-rig", "--scanner", "streamer", "--duration",
+            "120", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(from_child[1]);
+  FILE* out = ::fdopen(from_child[0], "r");
+  char line[512];
+  bool ready = false;
+  while (!ready && std::fgets(line, sizeof line, out) != nullptr) {
+    ready = std::string(line) == "ready\n";
+  }
+  ASSERT_TRUE(ready);
   ::kill(pid, SIGTERM);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
