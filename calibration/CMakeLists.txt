@@ -1,6 +1,7 @@
 # probecal::calibration: from calibration data to a versioned probe calibration. Readers of
 # wind-tunnel files (Aeroprobe PCF), fit orchestration and validation, calibration files (JSON),
-# and the tabular pressure input of `probecal apply`.
+# and the tabular pressure input of `probecal apply`; calibration sweeps on the rig, the SQLite
+# probe library, and the export formats of the flight pipeline.
 add_library(probecal_calibration
   src/calibration_points.cpp
   src/fit.cpp
@@ -15,6 +16,11 @@ add_library(probecal::calibration ALIAS probecal_calibration)
 target_include_directories(probecal_calibration PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(probecal_calibration
-  PUBLIC probecal::core
+  PUBLIC probecal::traverse probecal::core
   PRIVATE nlohmann_json::nlohmann_json)
 probecal_target_defaults(probecal_calibration)
+
+# Areas with their own sources (and their own dependencies).
+add_subdirectory(src/store)   # SQLite probe library
+add_subdirectory(src/export)  # CSV / MATLAB export and import, version comparison
+add_subdirectory(src/sweep)   # sweep plans, runner, reduction

@@ -5,3 +5,7 @@ probecal_add_gtest(probecal_calibration_tests
     pcf_reader_test.cpp
     pressure_table_test.cpp
   LIBS probecal::calibration probecal::core)
+
+add_subdirectory(store)
+add_subdirectory(export)
+add_subdirectory(sweep)
