@@ -1,1 +1,7 @@
-# (tests of this area are added here)
+# Issue #4: sweep plans, reduction, the runner on the simulated rig.
+probecal_add_gtest(probecal_sweep_tests
+  SOURCES
+    sweep_plan_test.cpp
+    sweep_reduction_test.cpp
+  LIBS probecal::calibration probecal::traverse probecal::core)
+target_compile_definitions(probecal_sweep_tests PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -73,14 +73,32 @@ FlowAngles ProbeInTunnel::CurrentFlow() const {
   return FlowLocked();
 }
 
+void ProbeInTunnel::SetFlow(bool on) {
+  std::lock_guard lock(mutex_);
+  flow_on_ = on;
+}
+
+void ProbeInTunnel::BeginPoint(std::uint64_t key, Nanoseconds now) {
+  std::lock_guard lock(mutex_);
+  // splitmix64 of (seed, key): well-spread seeds for neighbouring keys.
+  std::uint64_t z = tunnel_.seed + 0x9E3779B97F4A7C15ULL * (key + 1);
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  rng_.seed(z ^ (z >> 31U));
+  gauss_.reset();
+  constexpr Nanoseconds kNominalPointTime = std::chrono::seconds(7);
+  drift_origin_ = now - static_cast<std::int64_t>(key) * kNominalPointTime;
+}
+
 void ProbeInTunnel::Sample(Nanoseconds t, std::span<double> out) {
   std::lock_guard lock(mutex_);
   std::fill(out.begin(), out.end(), 0.0);
-  const double ts = ToSeconds(t);
+  const double ts = ToSeconds(t - drift_origin_);
   const double drift =
       1.0 + tunnel_.drift_fraction * std::sin(2.0 * std::numbers::pi * ts / tunnel_.drift_period_s);
-  const double q =
-      tunnel_.dynamic_pressure_pa * drift * (1.0 + tunnel_.turbulence_fraction * gauss_(rng_));
+  const double q = flow_on_ ? tunnel_.dynamic_pressure_pa * drift *
+                                  (1.0 + tunnel_.turbulence_fraction * gauss_(rng_))
+                            : 0.0;
   const HolePressures c = probe_->Coefficients(FlowLocked());
   // Pressures against the transducers' reference, the tunnel static port.
   const double target_by_role[kChannelRoleCount] = {

@@ -9,9 +9,7 @@
 #include "probecal/traverse/vxm_controller.hpp"
 
 namespace probecal::traverse {
-namespace {
-
-void Append(RigSamples& to, const RigSamples& from) {
+void AppendSamples(RigSamples& to, const RigSamples& from) {
   for (int h = 0; h < 5; ++h) {
     to.hole_pa[h].insert(to.hole_pa[h].end(), from.hole_pa[h].begin(), from.hole_pa[h].end());
   }
@@ -24,8 +22,6 @@ void Append(RigSamples& to, const RigSamples& from) {
   to.flags |= from.flags;
   to.missing_frames += from.missing_frames;
 }
-
-}  // namespace
 
 Result<Rig> OpenRig(const RigConfig& config, std::shared_ptr<Clock> clock) {
   if (auto ok = config.Validate(); !ok) return std::unexpected(ok.error());
@@ -100,7 +96,7 @@ Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop) {
       (void)rig.scanner->Stop();
       return std::unexpected(converted.error());
     }
-    Append(all, *converted);
+    AppendSamples(all, *converted);
   }
   if (auto ok = rig.scanner->Stop(); !ok) return std::unexpected(ok.error());
   if (stop.stop_requested()) return MakeError(ErrorCode::kCancelled, "sampling cancelled");

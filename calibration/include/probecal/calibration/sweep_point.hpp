@@ -26,8 +26,8 @@ struct ChannelStatistics {
 
 // Tunnel and air state averaged over a point.
 struct TunnelState {
-  double dynamic_pa = kNaN;       // q
-  double static_abs_pa = kNaN;    // absolute static pressure
+  double dynamic_pa = kNaN;     // q
+  double static_abs_pa = kNaN;  // absolute static pressure
   double temperature_k = kNaN;
   double relative_humidity = kNaN;  // 0..1
   double density_kg_m3 = kNaN;
@@ -54,8 +54,8 @@ struct SweepPoint {
   // By traverse::ChannelRole (P1..P5, total, static, q, supply); roles absent in the rig are n = 0.
   std::array<ChannelStatistics, traverse::kChannelRoleCount> channels{};
   TunnelState tunnel;
-  double settle_s = 0.0;  // time spent settling after the move
-  double dwell_s = 0.0;   // time spent sampling
+  double settle_s = 0.0;         // time spent settling after the move
+  double dwell_s = 0.0;          // time spent sampling
   std::int64_t started_ns = 0;   // rig clock at the start of the move
   std::int64_t finished_ns = 0;  // rig clock when sampling ended
   std::uint32_t flags = 0;       // traverse::BlockFlag bits seen while sampling

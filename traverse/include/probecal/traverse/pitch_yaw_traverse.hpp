@@ -31,7 +31,7 @@ struct TraverseConfig {
 struct TraverseStatus {
   AxisStatus pitch;
   AxisStatus yaw;
-  FlowAngles flow;  // of the probe at the current stage angles
+  FlowAngles flow;      // of the probe at the current stage angles
   bool halted = false;  // a fault happened; home to continue
 };
 

@@ -23,7 +23,7 @@ struct ScanConfig {
   std::vector<int> channels;  // device channel numbers (0-based) delivered, in this order
   double rate_hz = 100.0;     // requested frame rate
   std::size_t block_frames = 50;
-  int averaging = 1;          // device-side averaging, where the device has it
+  int averaging = 1;  // device-side averaging, where the device has it
 
   [[nodiscard]] Status Validate() const;
 };
@@ -38,10 +38,10 @@ struct PressureBlock {
   std::uint64_t first_frame = 0;  // device frame index of row 0
   std::size_t frames = 0;
   std::size_t channels = 0;
-  std::vector<double> values;          // frames x channels, row-major, in `quantity` units
-  std::vector<double> device_time_s;   // per frame, the device's clock
+  std::vector<double> values;              // frames x channels, row-major, in `quantity` units
+  std::vector<double> device_time_s;       // per frame, the device's clock
   std::vector<std::uint64_t> frame_index;  // per frame (consecutive unless kBlockGap)
-  Nanoseconds host_time{0};            // Clock::Now() when the block was complete
+  Nanoseconds host_time{0};                // Clock::Now() when the block was complete
   double actual_rate_hz = 0.0;
   ScanQuantity quantity = ScanQuantity::kPressurePa;
   std::uint32_t flags = 0;

@@ -72,7 +72,7 @@ struct TunnelConditions {
   double dynamic_pressure_pa = 600.0;
   double static_pressure_pa = 101325.0;  // absolute
   double temperature_k = 293.15;
-  double drift_fraction = 0.005;      // slow sinusoidal drift of q, amplitude as a fraction
+  double drift_fraction = 0.005;  // slow sinusoidal drift of q, amplitude as a fraction
   double drift_period_s = 90.0;
   double turbulence_fraction = 0.002;  // rms of the fast fluctuation of q
   double noise_pa = 0.3;               // rms transducer noise
@@ -109,6 +109,14 @@ class ProbeInTunnel final : public SimulatedSignals {
   // The flow angles the probe sees now (for tests and status displays).
   [[nodiscard]] FlowAngles CurrentFlow() const;
 
+  // Tunnel off / probe covered (false): q is zero, the transducers read their zero offsets
+  // plus noise. For zero readings.
+  void SetFlow(bool on);
+  // Makes what follows a function of (seed, key) and the time since `now` only: reseeds the
+  // noise and sets the drift phase to that of `key` nominal points into a run. A sweep calls it
+  // at each point, so a resumed sweep measures what an uninterrupted one would have.
+  void BeginPoint(std::uint64_t key, Nanoseconds now);
+
  private:
   [[nodiscard]] FlowAngles FlowLocked() const;
 
@@ -124,7 +132,9 @@ class ProbeInTunnel final : public SimulatedSignals {
   std::normal_distribution<double> gauss_{0.0, 1.0};
   std::vector<double> lagged_;  // per simulated channel, Pa
   bool started_ = false;
+  bool flow_on_ = true;
   Nanoseconds last_{0};
+  Nanoseconds drift_origin_{0};  // drift phase = time since this
 };
 
 }  // namespace probecal::traverse

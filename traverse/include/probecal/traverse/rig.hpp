@@ -30,6 +30,9 @@ Result<Rig> OpenRig(const RigConfig& config, std::shared_ptr<Clock> clock);
 // Connects the traverse and the scanner and configures the scan.
 Status ConnectRig(Rig& rig);
 
+// Appends the frames of `from` to `to` (flags and missing frames combined).
+void AppendSamples(RigSamples& to, const RigSamples& from);
+
 // Scans for `seconds` (whole blocks) and converts to pressures; frames are appended in order.
 // Gaps, overflows and saturation are reported in the result's flags.
 Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop = {});

@@ -42,6 +42,10 @@ class SimulatedRig {
   [[nodiscard]] const RigConfig& config() const { return config_; }
   [[nodiscard]] FlowAngles CurrentFlow() const { return tunnel_->CurrentFlow(); }
   [[nodiscard]] const ProbeInTunnel& tunnel() const { return *tunnel_; }
+  // Tunnel on/off (probe covered for a zero reading) and per-point determinism: see
+  // ProbeInTunnel::SetFlow and BeginPoint.
+  void SetFlow(bool on) { tunnel_->SetFlow(on); }
+  void BeginPoint(std::uint64_t key) { tunnel_->BeginPoint(key, clock_->Now()); }
 
   // Faults of the motion controller: kNoReply (silent, motion goes on), kGarbage (next replies
   // garbled), kDisconnect (the port vanishes), kLimitTrip (a limit switch of `motor` trips now),
