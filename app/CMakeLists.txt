@@ -3,12 +3,18 @@ add_executable(probecal
   main.cpp
   cli_support.cpp
   cmd_apply.cpp
+  cmd_calibration_io.cpp
   cmd_export.cpp
   cmd_fit.cpp
+  cmd_fit_store.cpp
+  cmd_probe.cpp
   cmd_rig.cpp
   cmd_simulate_rig.cpp
+  cmd_step_response.cpp
   cmd_survey.cpp
+  cmd_sweep.cpp
   fit_options.cpp
+  store_support.cpp
 )
 target_link_libraries(probecal PRIVATE probecal::calibration probecal::traverse
                                        probecal::core Qt6::Core

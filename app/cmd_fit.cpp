@@ -8,6 +8,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "fit_options.hpp"
+#include "store_support.hpp"
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/core/file_io.hpp"
@@ -21,7 +22,9 @@ void PrintStatsRow(const char* name, const ErrorStats& s, double scale) {
               Fixed(s.bias * scale, 4).c_str(), s.n);
 }
 
-void PrintReport(const calibration::FitResult& fit, double max_cone, bool bins) {
+}  // namespace
+
+void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins) {
   const ProbeCalibration& cal = fit.calibration;
   std::printf("probe %s  method %s  coefficients %s  speeds %zu\n", cal.probe.serial.c_str(),
               std::string(ToString(cal.speeds.front().method)).c_str(),
@@ -57,8 +60,6 @@ void PrintReport(const calibration::FitResult& fit, double max_cone, bool bins) 
   }
 }
 
-}  // namespace
-
 int RunFit(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -76,13 +77,23 @@ int RunFit(const QStringList& arguments) {
                     QStringLiteral("mm")});
   parser.addOption(
       {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
+  parser.addOption({QStringLiteral("probe"),
+                    QStringLiteral("Fit from this library probe's sweeps; store a new version."),
+                    QStringLiteral("NAME")});
+  parser.addOption({QStringLiteral("sweep"),
+                    QStringLiteral("With --probe: use this sweep (repeat; default: all complete)."),
+                    QStringLiteral("ID")});
+  AddDbOption(parser);
   AddFitOptions(parser);
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
-  const QStringList files = parser.values(QStringLiteral("pcf"));
-  if (files.isEmpty()) return FailUsage("fit", QStringLiteral("at least one --pcf FILE is needed"));
   auto options = ReadFitOptions(parser);
   if (!options) return Fail("fit", options.error());
+  if (parser.isSet(QStringLiteral("probe"))) return FitFromStore(parser, *options, arguments);
+  const QStringList files = parser.values(QStringLiteral("pcf"));
+  if (files.isEmpty()) {
+    return FailUsage("fit", QStringLiteral("give --pcf FILE (repeat for speeds) or --probe NAME"));
+  }
 
   std::vector<calibration::SpeedData> speeds;
   std::vector<std::string> sources;
@@ -130,7 +141,7 @@ int RunFit(const QStringList& arguments) {
   if (parser.isSet(QStringLiteral("json"))) {
     std::fputs(calibration::FitSummaryJson(*fit, out_path).c_str(), stdout);
   } else {
-    PrintReport(*fit, options->validation_max_cone_deg, parser.isSet(QStringLiteral("bins")));
+    PrintFitReport(*fit, options->validation_max_cone_deg, parser.isSet(QStringLiteral("bins")));
     if (!out_path.empty()) std::printf("calibration written to %s\n", out_path.c_str());
   }
   return fit->gate.passed ? kExitOk : kExitGateFailed;

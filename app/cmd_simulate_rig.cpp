@@ -17,11 +17,8 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "probecal/calibration/pcf_reader.hpp"
+#include "probecal/calibration/replay_probe.hpp"
 #include "probecal/core/file_io.hpp"
-#include "probecal/core/flow_angles.hpp"
-#include "probecal/core/probe.hpp"
-#include "probecal/core/units.hpp"
 #include "probecal/traverse/rig_config.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 
@@ -30,30 +27,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int /*signal*/) { g_interrupted = true; }
-
-// (P_hole - Ps)/q by role from the calibration points of a PCF file (q = Pt - Ps there).
-Result<std::shared_ptr<const traverse::ProbeModel>> ReplayProbe(const std::string& path) {
-  auto pcf = calibration::ReadPcfFile(path);
-  if (!pcf) return std::unexpected(pcf.error());
-  const PortMap ports = PortMap::AeroprobeStandard();
-  std::vector<traverse::ReplayPoint> points;
-  for (const calibration::PcfPoint& p : pcf->calibration) {
-    if (!(p.total_pa > 0.0)) {
-      return MakeError(ErrorCode::kParse,
-                       path + ":" + std::to_string(p.line) + ": the reference Pt is not positive");
-    }
-    const FlowAngles a =
-        FlowAnglesFromConeRoll(ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
-    auto c = [&](int hole) { return p.port_pa[hole - 1] / p.total_pa; };
-    points.push_back({units::RadToDeg(a.alpha_rad), units::RadToDeg(a.beta_rad),
-                      HolePressures{c(ports.centre), c(ports.right), c(ports.left), c(ports.down),
-                                    c(ports.up)}});
-  }
-  auto probe = traverse::CalibrationReplayProbe::FromPoints(
-      points, pcf->serial.empty() ? path : "PCF " + pcf->serial);
-  if (!probe) return std::unexpected(probe.error());
-  return std::shared_ptr<const traverse::ProbeModel>(std::move(*probe));
-}
 
 // One line of the fault console on stdin: "fault KIND [MOTOR]" (KIND: no-reply, garbage,
 // disconnect, limit, stall, estop), "clear", "quit". Returns false on "quit".
@@ -152,7 +125,7 @@ int RunSimulateRig(const QStringList& arguments) {
   }
   const QString probe = parser.value(QStringLiteral("probe"));
   if (probe != QStringLiteral("hemisphere")) {
-    auto replay = ReplayProbe(probe.toStdString());
+    auto replay = calibration::ReplayProbeFromPcf(probe.toStdString());
     if (!replay) return Fail("simulate-rig", replay.error());
     options.probe = *replay;
   }

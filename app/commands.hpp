@@ -12,5 +12,13 @@ int RunSurvey(const QStringList& arguments);
 int RunPcfExport(const QStringList& arguments);
 int RunRig(const QStringList& arguments);
 int RunSimulateRig(const QStringList& arguments);
+int RunSweep(const QStringList& arguments);
+int RunProbe(const QStringList& arguments);
+int RunCalibrations(const QStringList& arguments);
+int RunImport(const QStringList& arguments);
+int ImportCalibration(const QStringList& arguments);  // import calibration FILE
+int RunExportCalibration(const QStringList& arguments);
+int RunCompare(const QStringList& arguments);
+int RunStepResponse(const QStringList& arguments);
 
 }  // namespace probecal::app

@@ -1,5 +1,6 @@
 // Command-line options shared by `fit` and `survey`: method, order, coefficient definition,
-// speed variable, validation cone, bins and the acceptance gate.
+// speed variable, validation cone, bins and the acceptance gate; the fit report; the fit of a
+// library probe's sweeps (`fit --probe NAME`).
 #pragma once
 
 #include <QCommandLineParser>
@@ -10,5 +11,13 @@ namespace probecal::app {
 
 void AddFitOptions(QCommandLineParser& parser);
 Result<calibration::FitOptions> ReadFitOptions(const QCommandLineParser& parser);
+
+// The validation table of a fit, as `probecal fit` prints it.
+void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins);
+
+// `probecal fit --probe NAME [--sweep ID...]`: fits the probe's stored sweeps (one speed per
+// nominal Mach) and stores the calibration as the probe's next version (when it passes --gate).
+int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions& options,
+                 const QStringList& arguments);
 
 }  // namespace probecal::app

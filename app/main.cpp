@@ -20,6 +20,13 @@ constexpr const char* kUsage =
     "  pcf-export  write the points of a PCF file as an apply input table\n"
     "  rig         bench checks of a rig: status, home, move, sample (--simulated: no hardware)\n"
     "  simulate-rig  run the simulated rig on pseudo-terminals/TCP for other programs\n"
+    "  sweep       run (or --resume) a calibration sweep; points go to the probe library\n"
+    "  probe       add|list|show probes of the library (Kirk, Spock, ...)\n"
+    "  calibrations  list the calibration versions of a probe\n"
+    "  import      import pcf FILE... | calibration FILE, --probe NAME: into the library\n"
+    "  export      export a library calibration: --probe NAME --format json|csv|mat -o FILE\n"
+    "  compare     compare two calibration versions: --probe NAME A B\n"
+    "  step-response  natural frequency, damping, delay of a pressure chain from a step test\n"
     "  version     print the version\n";
 
 }  // namespace
@@ -46,6 +53,13 @@ int main(int argc, char** argv) {
   if (command == QStringLiteral("pcf-export")) return RunPcfExport(args);
   if (command == QStringLiteral("rig")) return RunRig(args);
   if (command == QStringLiteral("simulate-rig")) return RunSimulateRig(args);
+  if (command == QStringLiteral("sweep")) return RunSweep(args);
+  if (command == QStringLiteral("probe")) return RunProbe(args);
+  if (command == QStringLiteral("calibrations")) return RunCalibrations(args);
+  if (command == QStringLiteral("import")) return RunImport(args);
+  if (command == QStringLiteral("export")) return RunExportCalibration(args);
+  if (command == QStringLiteral("compare")) return RunCompare(args);
+  if (command == QStringLiteral("step-response")) return RunStepResponse(args);
   std::fprintf(stderr, "probecal: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
   return kExitBadInput;
 }

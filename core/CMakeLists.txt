@@ -16,6 +16,10 @@ add_library(probecal_core
   src/probe_calibration.cpp
   src/speed_evaluator.cpp
   src/statistics.cpp
+  src/step_response_file.cpp
+  src/step_response_fit.cpp
+  src/step_response_guess.cpp
+  src/step_response_model.cpp
   src/surface_fit.cpp
   src/units.cpp
   src/validation.cpp
@@ -27,4 +31,7 @@ target_compile_features(probecal_core PUBLIC cxx_std_23)
 # Eigen types appear in public headers (surface samples, cross-validation tables), nlohmann
 # types in json_reader.hpp.
 target_link_libraries(probecal_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Ceres (the step-response fit) stays out of the public headers.
+find_package(Ceres REQUIRED)
+target_link_libraries(probecal_core PRIVATE Ceres::ceres)
 probecal_target_defaults(probecal_core)

@@ -25,7 +25,22 @@ bool VirtualClock::SleepFor(Nanoseconds d, std::stop_token stop) {
   return true;
 }
 
+int VirtualClock::AddQuiescer(std::function<void()> quiescer) {
+  std::lock_guard lock(quiescers_mutex_);
+  quiescers_.emplace_back(next_quiescer_, std::move(quiescer));
+  return next_quiescer_++;
+}
+
+void VirtualClock::RemoveQuiescer(int id) {
+  std::lock_guard lock(quiescers_mutex_);
+  std::erase_if(quiescers_, [id](const auto& q) { return q.first == id; });
+}
+
 void VirtualClock::Advance(Nanoseconds d) {
+  {
+    std::lock_guard lock(quiescers_mutex_);
+    for (const auto& q : quiescers_) q.second();
+  }
   {
     std::lock_guard lock(mutex_);
     now_.fetch_add(d.count());

@@ -21,3 +21,22 @@ probecal_add_gtest(probecal_rig_cli_tests
 target_compile_definitions(probecal_rig_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
                                                           PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(probecal_rig_cli_tests probecal)
+
+# Frequency response of a pressure chain from a step test: `probecal step-response`.
+probecal_add_gtest(probecal_step_response_cli_tests
+  SOURCES step_response_cli_test.cpp
+  LIBS probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_step_response_cli_tests PRIVATE
+                           PROBECAL_EXE="$<TARGET_FILE:probecal>")
+add_dependencies(probecal_step_response_cli_tests probecal)
+# The simulator step test as documented (docs/frequency-response.md).
+add_test(NAME cli.step_response_simulate
+  COMMAND probecal step-response --simulate 60,0.35 --rate 5000 --noise 0.5 --seed 1)
+
+# Issue #4 acceptance 1: SIGKILL at random moments and inside commits, resume, same calibration.
+probecal_add_gtest(probecal_sweep_crash_tests
+  SOURCES sweep_crash_test.cpp
+  LIBS probecal::calibration probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_sweep_crash_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
+                                                              PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(probecal_sweep_crash_tests probecal)

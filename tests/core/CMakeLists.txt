@@ -11,6 +11,7 @@ probecal_add_gtest(probecal_core_tests
     local_surface_test.cpp
     probe_calibration_test.cpp
     statistics_test.cpp
+    step_response_fit_test.cpp
     surface_fit_test.cpp
     units_test.cpp
     validation_test.cpp

@@ -5,4 +5,5 @@ target_sources(probecal_calibration PRIVATE
   sweep_reduction.cpp
   sweep_runner.cpp
   sweep_fit_data.cpp
+  replay_probe.cpp
 )

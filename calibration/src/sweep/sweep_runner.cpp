@@ -107,8 +107,13 @@ class Runner {
     return hooks_.operator_request(r);
   }
 
+  // A whole scan (start, read, stop).
   Result<traverse::RigSamples> Sample(double seconds) {
     return traverse::SampleRig(rig_, seconds, control_.token());
+  }
+  // A stretch of the scan that Settle and Dwell run within (see Settle).
+  Result<traverse::RigSamples> Read(double seconds) {
+    return traverse::ReadSamples(rig_, seconds, control_.token());
   }
 
   Status Zero(ZeroReading::When when) {
@@ -123,15 +128,23 @@ class Runner {
     return Operator(OperatorRequest::kUncoverProbe);
   }
 
-  // More than `required - 1` of the last `window` q readings within tolerance of the target.
   Status WaitForTunnel() {
+    if (auto ok = traverse::StartSampling(rig_); !ok) return ok;
+    Status ok = TunnelReadings();
+    if (ok) return traverse::StopSampling(rig_);
+    (void)traverse::StopSampling(rig_);
+    return ok;
+  }
+
+  // More than `required - 1` of the last `window` q readings within tolerance of the target.
+  Status TunnelReadings() {
     Emit(SweepEvent::Kind::kStage, "tunnel");
     const TunnelRule& rule = plan_.tunnel;
     std::vector<double> readings;
     const Nanoseconds deadline = clock_.Now() + Seconds(rule.timeout_s);
     while (clock_.Now() < deadline) {
       if (auto ok = Checkpoint(); !ok) return ok;
-      auto s = Sample(rule.reading_s);
+      auto s = Read(rule.reading_s);
       if (!s) return std::unexpected(s.error());
       const RawSamples raw = SeriesByRole(*s, rig_.scan.rate_hz, zero_ ? &*zero_ : nullptr);
       const auto& q = raw.pa[static_cast<int>(ChannelRole::kDynamic)];
@@ -168,10 +181,13 @@ class Runner {
     if (!clock_.SleepFor(Seconds(p.time_s), control_.token())) {
       return MakeError(ErrorCode::kCancelled, "sweep aborted");
     }
+    // The scan runs from here to the end of the dwell, so settling windows and dwell chunks
+    // are one contiguous record (StopSampling in SettleAndDwell).
+    if (auto ok = traverse::StartSampling(rig_); !ok) return ok;
     if (p.mode == SettlePolicy::Mode::kSteady) {
       std::optional<std::array<double, 5>> previous;
       while (ToSeconds(clock_.Now() - t0) < p.max_s) {
-        auto s = Sample(p.window_s);
+        auto s = Read(p.window_s);
         if (!s) return std::unexpected(s.error());
         std::array<double, 5> mean{};
         for (int h = 0; h < 5; ++h) {
@@ -194,13 +210,13 @@ class Runner {
     const DwellPolicy& d = plan_.dwell;
     const Nanoseconds t0 = clock_.Now();
     if (d.mode == DwellPolicy::Mode::kFixed) {
-      auto s = Sample(d.time_s);
+      auto s = Read(d.time_s);
       dwell_s = ToSeconds(clock_.Now() - t0);
       return s;
     }
     traverse::RigSamples all;
     while (true) {
-      auto s = Sample(d.chunk_s);
+      auto s = Read(d.chunk_s);
       if (!s) return std::unexpected(s.error());
       traverse::AppendSamples(all, *s);
       dwell_s = ToSeconds(clock_.Now() - t0);
@@ -211,6 +227,14 @@ class Runner {
       if (e.cp_yaw_sem <= d.target_sem && e.cp_pitch_sem <= d.target_sem) break;
     }
     return all;
+  }
+
+  Result<traverse::RigSamples> SettleAndDwell(double& settle_s, double& dwell_s) {
+    if (auto ok = Settle(settle_s); !ok) return std::unexpected(ok.error());
+    auto samples = Dwell(dwell_s);
+    if (!samples) return samples;  // the failed read stopped the scan
+    if (auto ok = traverse::StopSampling(rig_); !ok) return std::unexpected(ok.error());
+    return samples;
   }
 
   Status Measure(const PlannedPoint& p) {
@@ -233,8 +257,7 @@ class Runner {
     point.measured_yaw_deg = status->yaw.position_deg;
     point.alpha_deg = units::RadToDeg(status->flow.alpha_rad);
     point.beta_deg = units::RadToDeg(status->flow.beta_rad);
-    if (auto ok = Settle(point.settle_s); !ok) return ok;
-    auto samples = Dwell(point.dwell_s);
+    auto samples = SettleAndDwell(point.settle_s, point.dwell_s);
     if (!samples) return std::unexpected(samples.error());
     point.flags = samples->flags;
     point.missing_frames = samples->missing_frames;
@@ -288,8 +311,7 @@ class Runner {
         }
         if (hooks_.begin_point) hooks_.begin_point(prev.index);
         double settle = 0.0, dwell = 0.0;
-        if (auto ok = Settle(settle); !ok) return ok;
-        if (auto s = Dwell(dwell); !s) return std::unexpected(s.error());  // discarded
+        if (auto s = SettleAndDwell(settle, dwell); !s) return std::unexpected(s.error());
       }
       first = false;
       if (auto ok = Measure(p); !ok) return ok;

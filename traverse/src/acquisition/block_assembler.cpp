@@ -80,17 +80,22 @@ Result<std::size_t> ReadFrameBytes(Transport& transport, Clock& clock,
   // What is there already, without waiting.
   auto n = transport.Read(buffer, Milliseconds{0});
   if (!n || *n > 0) return n;
+  bool polled_empty = false;
   while (true) {
-    if (clock.IsVirtual() && step.idle_advance > Nanoseconds::zero()) {
+    if (clock.IsVirtual() && step.idle_advance > Nanoseconds::zero() &&
+        step.advance_budget > Nanoseconds::zero()) {
       const Nanoseconds d = std::min(step.idle_advance, step.advance_budget);
-      if (d > Nanoseconds::zero()) clock.SleepFor(d);
+      clock.SleepFor(d);
       step.advance_budget -= d;
+    } else if (clock.IsVirtual() && polled_empty && step.fallback_advance > Nanoseconds::zero()) {
+      clock.SleepFor(step.fallback_advance);
     }
     const auto now = steady_clock::now();
     if (now >= deadline) return std::size_t{0};
     const auto left = std::chrono::ceil<Milliseconds>(deadline - now);
     n = transport.Read(buffer, std::min(left, step.poll));
     if (!n || *n > 0) return n;
+    polled_empty = true;
   }
 }
 

@@ -75,6 +75,9 @@ struct FrameReadStep {
   // Total the clock may still be advanced (decremented as it is used): a transport that returns
   // at once when idle must not run the clock away while the real deadline approaches.
   Nanoseconds advance_budget = Nanoseconds::max();
+  // Once the budget is spent: advance this much, but only after a whole poll found nothing (a
+  // frame the device dropped, or a slow device). Zero: never.
+  Nanoseconds fallback_advance{0};
 };
 
 // Reads bytes into `buffer`: > 0 bytes, 0 when the real-time `deadline` passed, or the

@@ -325,8 +325,13 @@ Result<PressureBlock> Dsa3217Scanner::ReadBlock(std::chrono::milliseconds timeou
   const auto deadline = Clock_::now() + timeout;
   const Nanoseconds interval =
       std::chrono::microseconds(dsa3217::FrameIntervalUs(timing_->period_us, timing_->average));
+  // In virtual time the clock is advanced by exactly the time the missing frames of this block
+  // take, so a block always ends at the same virtual time however the threads were scheduled
+  // (runs with one seed are reproducible); beyond that only one frame interval per empty poll.
   acquisition_detail::FrameReadStep step;
   step.poll = options_.frame_poll;
+  step.advance_budget = interval * static_cast<std::int64_t>(st.assembler.missing_in_block());
+  step.fallback_advance = interval;
   while (true) {
     while (!st.assembler.complete()) {
       auto packet = st.splitter.Next();

@@ -58,7 +58,7 @@ ProbeInTunnel::ProbeInTunnel(std::shared_ptr<const ProbeModel> probe,
       tunnel_(tunnel),
       channels_(std::move(channels)),
       channel_count_(channel_count),
-      rng_(tunnel.seed),
+      stream_(tunnel.seed),
       lagged_(channels_.size(), 0.0) {}
 
 FlowAngles ProbeInTunnel::FlowLocked() const {
@@ -78,14 +78,32 @@ void ProbeInTunnel::SetFlow(bool on) {
   flow_on_ = on;
 }
 
-void ProbeInTunnel::BeginPoint(std::uint64_t key, Nanoseconds now) {
-  std::lock_guard lock(mutex_);
-  // splitmix64 of (seed, key): well-spread seeds for neighbouring keys.
-  std::uint64_t z = tunnel_.seed + 0x9E3779B97F4A7C15ULL * (key + 1);
+namespace {
+
+std::uint64_t SplitMix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ULL;
   z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-  rng_.seed(z ^ (z >> 31U));
-  gauss_.reset();
+  return z ^ (z >> 31U);
+}
+
+}  // namespace
+
+// Counter-based noise: a standard normal value that depends only on (stream, tick, slot), so a
+// point's frames get the same noise however many frames came before the point.
+double ProbeInTunnel::Noise(std::int64_t tick, int slot) const {
+  const std::uint64_t h = SplitMix(stream_ ^ SplitMix(static_cast<std::uint64_t>(tick) * 64U +
+                                                      static_cast<std::uint64_t>(slot)));
+  const std::uint64_t h2 = SplitMix(h);
+  const double u1 = (static_cast<double>(h >> 11U) + 0.5) * 0x1.0p-53;
+  const double u2 = static_cast<double>(h2 >> 11U) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+void ProbeInTunnel::BeginPoint(std::uint64_t key, Nanoseconds now) {
+  std::lock_guard lock(mutex_);
+  stream_ = SplitMix(tunnel_.seed ^ SplitMix(key + 1));
+  frames_since_begin_ = 0;
   constexpr Nanoseconds kNominalPointTime = std::chrono::seconds(7);
   drift_origin_ = now - static_cast<std::int64_t>(key) * kNominalPointTime;
 }
@@ -94,10 +112,13 @@ void ProbeInTunnel::Sample(Nanoseconds t, std::span<double> out) {
   std::lock_guard lock(mutex_);
   std::fill(out.begin(), out.end(), 0.0);
   const double ts = ToSeconds(t - drift_origin_);
+  // The noise of a frame is keyed by its number since BeginPoint, not by its time: frame times
+  // in virtual time may move by a fraction of a millisecond between runs.
+  const std::int64_t tick = frames_since_begin_++;
   const double drift =
       1.0 + tunnel_.drift_fraction * std::sin(2.0 * std::numbers::pi * ts / tunnel_.drift_period_s);
   const double q = flow_on_ ? tunnel_.dynamic_pressure_pa * drift *
-                                  (1.0 + tunnel_.turbulence_fraction * gauss_(rng_))
+                                  (1.0 + tunnel_.turbulence_fraction * Noise(tick, 63))
                             : 0.0;
   const HolePressures c = probe_->Coefficients(FlowLocked());
   // Pressures against the transducers' reference, the tunnel static port.
@@ -121,10 +142,10 @@ void ProbeInTunnel::Sample(Nanoseconds t, std::span<double> out) {
     if (ch.device_channel < 0 || ch.device_channel >= channel_count_) continue;
     double& slot = out[static_cast<std::size_t>(ch.device_channel)];
     if (ch.role == ChannelRole::kSupply) {
-      slot = supply * (1.0 + 1e-4 * gauss_(rng_));
+      slot = supply * (1.0 + 1e-4 * Noise(tick, 62));
       continue;
     }
-    const double measured = lagged_[k] + ch.zero_offset_pa + tunnel_.noise_pa * gauss_(rng_);
+    const double measured = lagged_[k] + ch.zero_offset_pa + tunnel_.noise_pa * Noise(tick, static_cast<int>(k));
     slot = ch.conversion.FromPascal(measured, supply);
   }
   if (!started_ || t > last_) last_ = t;

@@ -57,6 +57,9 @@ Result<Rig> OpenRig(const RigConfig& config, std::shared_ptr<Clock> clock) {
   if (config.scanner.driver == ScannerKind::kDsa3217) {
     Dsa3217Options o;
     o.reply_timeout = scan_reply;
+    // After STOP the module's frames in flight are drained until the line is quiet. In virtual
+    // time the simulator is in this process and a few milliseconds of real time are plenty.
+    if (clock->IsVirtual()) o.stop_drain = Milliseconds{10};
     rig.scanner = std::make_unique<Dsa3217Scanner>(config.scanner.port, clock, o);
   } else {
     StreamerOptions o;
@@ -73,7 +76,11 @@ Status ConnectRig(Rig& rig) {
   return rig.scanner->Configure(rig.scan);
 }
 
-Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop) {
+Status StartSampling(Rig& rig) { return rig.scanner->Start(); }
+
+Status StopSampling(Rig& rig) { return rig.scanner->Stop(); }
+
+Result<RigSamples> ReadSamples(Rig& rig, double seconds, std::stop_token stop) {
   if (!(seconds > 0.0 && std::isfinite(seconds))) {
     return MakeError(ErrorCode::kInvalidArgument, "sample: duration must be > 0 s");
   }
@@ -82,10 +89,12 @@ Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop) {
   // A block may take its own duration plus a generous allowance of real time.
   const auto timeout =
       std::chrono::milliseconds(static_cast<std::int64_t>(1000.0 * block_s) + 2000);
-  if (auto ok = rig.scanner->Start(); !ok) return std::unexpected(ok.error());
   RigSamples all;
   for (std::size_t b = 0; b < blocks; ++b) {
-    if (stop.stop_requested()) break;
+    if (stop.stop_requested()) {
+      (void)rig.scanner->Stop();
+      return MakeError(ErrorCode::kCancelled, "sampling cancelled");
+    }
     auto block = rig.scanner->ReadBlock(timeout);
     if (!block) {
       (void)rig.scanner->Stop();
@@ -98,9 +107,15 @@ Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop) {
     }
     AppendSamples(all, *converted);
   }
-  if (auto ok = rig.scanner->Stop(); !ok) return std::unexpected(ok.error());
-  if (stop.stop_requested()) return MakeError(ErrorCode::kCancelled, "sampling cancelled");
   return all;
+}
+
+Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop) {
+  if (auto ok = StartSampling(rig); !ok) return std::unexpected(ok.error());
+  auto samples = ReadSamples(rig, seconds, stop);
+  if (!samples) return samples;
+  if (auto ok = StopSampling(rig); !ok) return std::unexpected(ok.error());
+  return samples;
 }
 
 }  // namespace probecal::traverse

@@ -1,6 +1,7 @@
 #include "device_server.hpp"
 
 #include <sys/eventfd.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <system_error>
+#include <thread>
 
 #include "fd_io.hpp"
 
@@ -28,6 +30,9 @@ DeviceServerBase::~DeviceServerBase() {
 Status DeviceServerBase::Start(std::string port) {
   port_ = std::move(port);
   if (wake_fd_ < 0) return SystemError(port_, "cannot create the server's wake-up event", errno);
+  if (auto* virtual_clock = dynamic_cast<VirtualClock*>(clock_.get())) {
+    quiescer_id_ = virtual_clock->AddQuiescer([this] { Quiesce(); });
+  }
   try {
     thread_ = std::jthread([this](std::stop_token stop) { Serve(std::move(stop)); });
   } catch (const std::system_error& e) {
@@ -38,10 +43,29 @@ Status DeviceServerBase::Start(std::string port) {
 
 void DeviceServerBase::Stop() {
   std::lock_guard lock(stop_mutex_);
+  if (quiescer_id_ >= 0) {
+    static_cast<VirtualClock*>(clock_.get())->RemoveQuiescer(quiescer_id_);
+    quiescer_id_ = -1;
+  }
   if (!thread_.joinable()) return;
   thread_.request_stop();
   Wake();
   thread_.join();
+}
+
+void DeviceServerBase::Quiesce() {
+  // Bounded: a device that does not read (a simulated hang) must not stop the clock for long.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int unread = 0;
+    {
+      std::lock_guard lock(input_mutex_);
+      const int fd = input_fd_.load();
+      if (fd < 0 || ::ioctl(fd, FIONREAD, &unread) != 0 || unread <= 0) return;
+    }
+    Wake();
+    std::this_thread::yield();
+  }
 }
 
 void DeviceServerBase::WithDevice(const std::function<void(SimulatedDevice&)>& f) {

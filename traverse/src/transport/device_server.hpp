@@ -49,6 +49,11 @@ class DeviceServerBase : public DeviceServer {
   // the tick (shorter when a real-clock device has an event due sooner) has passed. Sets revents.
   void Wait(std::span<pollfd> fds);
   void DeviceReceive(std::span<const std::uint8_t> bytes);
+  // The serving thread holds this from "is there input" to the end of DeviceReceive, and names
+  // its input descriptor, so a virtual clock can wait until the device has taken in everything
+  // sent to it (Quiesce) before it moves time on.
+  std::mutex& input_mutex() { return input_mutex_; }
+  void SetInputFd(int fd) { input_fd_ = fd; }
   // device->Poll(now) appended to `pending`, trimmed to kMaxPendingOutput.
   void DevicePoll(std::vector<std::uint8_t>& pending);
   bool DeviceWantsDisconnect();
@@ -64,6 +69,10 @@ class DeviceServerBase : public DeviceServer {
   std::shared_ptr<Clock> clock_;
   std::string port_;
   std::mutex device_mutex_;
+  std::mutex input_mutex_;
+  std::atomic<int> input_fd_{-1};
+  int quiescer_id_ = -1;
+  void Quiesce();
   std::mutex stop_mutex_;
   int wake_fd_ = -1;
   std::optional<Nanoseconds> next_event_;  // serving thread only

@@ -63,6 +63,14 @@ Status PtyServer::Open() {
 void PtyServer::Serve(std::stop_token stop) {
   std::vector<std::uint8_t> pending;
   bool connected = false;
+  auto forget_input = [this] {
+    std::lock_guard input(input_mutex());
+    SetInputFd(-1);
+  };
+  {
+    std::lock_guard input(input_mutex());
+    SetInputFd(master_);
+  }
   while (!stop.stop_requested()) {
     // A master without a client reports POLLHUP at once: then only the tick (or a wake-up) ends
     // the wait.
@@ -70,12 +78,14 @@ void PtyServer::Serve(std::stop_token stop) {
     pollfd endpoint{connected ? master_ : -1, events, 0};
     Wait(std::span(&endpoint, 1));
     if (master_ >= 0) {
+      std::unique_lock input(input_mutex());
       const int revents = PollOne(master_, POLLIN, Milliseconds{0});
       if (revents > 0 && (revents & POLLIN) != 0) {
         std::uint8_t chunk[4096];
         const ssize_t n = ::read(master_, chunk, sizeof chunk);
         if (n > 0) DeviceReceive(std::span(chunk, static_cast<std::size_t>(n)));
       }
+      input.unlock();
       const bool client = revents >= 0 && (revents & (POLLHUP | POLLERR)) == 0;
       if (connected && !client) {
         pending.clear();
@@ -91,11 +101,13 @@ void PtyServer::Serve(std::stop_token stop) {
     }
     if (master_ >= 0 && DeviceWantsDisconnect()) {
       DeviceDisconnected();  // before the driver can see it
+      forget_input();
       CloseFd(master_);
       connected = false;
       pending.clear();
     }
   }
+  forget_input();
   if (master_ >= 0) {
     DeviceDisconnected();
     CloseFd(master_);

@@ -39,6 +39,10 @@ class TcpServer final : public DeviceServerBase {
   // The device learns of the disconnect before the driver can see it.
   void DropClient(std::vector<std::uint8_t>& pending) {
     DeviceDisconnected();
+    {
+      std::lock_guard input(input_mutex());
+      SetInputFd(-1);
+    }
     CloseFd(client_);
     pending.clear();
   }
@@ -81,14 +85,17 @@ void TcpServer::Serve(std::stop_token stop) {
       if (client_ >= 0) {
         const int on = 1;
         ::setsockopt(client_, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+        std::lock_guard input(input_mutex());
+        SetInputFd(client_);
       }
       pending.clear();
     } else if (client_ >= 0 && (endpoint.revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
       std::uint8_t chunk[4096];
+      std::unique_lock input(input_mutex());
       const ssize_t n = ::recv(client_, chunk, sizeof chunk, MSG_DONTWAIT);
-      if (n > 0) {
-        DeviceReceive(std::span(chunk, static_cast<std::size_t>(n)));
-      } else if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
+      if (n > 0) DeviceReceive(std::span(chunk, static_cast<std::size_t>(n)));
+      input.unlock();
+      if (n <= 0 && (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))) {
         DropClient(pending);  // the host closed its end
       }
     }

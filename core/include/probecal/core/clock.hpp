@@ -5,6 +5,9 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
+#include <utility>
+#include <vector>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -45,6 +48,12 @@ class VirtualClock final : public Clock {
   [[nodiscard]] bool IsVirtual() const override { return true; }
 
   void Advance(Nanoseconds d);
+
+  // Simulators on other threads register a function that returns once they have taken in every
+  // byte already sent to them. Advance calls them all first, so virtual time never runs ahead
+  // of a message in flight and a run is reproducible however the threads are scheduled.
+  int AddQuiescer(std::function<void()> quiescer);
+  void RemoveQuiescer(int id);
   // For simulators: blocks (at most `real_timeout` of real time) until Now() > `since`; returns
   // Now(). Lets a device thread follow virtual time without spinning.
   Nanoseconds WaitForAdvance(Nanoseconds since, std::chrono::milliseconds real_timeout) const;
@@ -52,6 +61,9 @@ class VirtualClock final : public Clock {
  private:
   std::atomic<std::int64_t> now_;
   mutable std::mutex mutex_;
+  std::mutex quiescers_mutex_;
+  std::vector<std::pair<int, std::function<void()>>> quiescers_;
+  int next_quiescer_ = 0;
   mutable std::condition_variable changed_;
 };
 

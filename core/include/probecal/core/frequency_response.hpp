@@ -21,6 +21,13 @@ struct FrequencyResponse {
   double rms_residual = std::numeric_limits<double>::quiet_NaN();  // in the data's unit
   int samples = 0;
   std::string source;  // the step-response file or "simulator"
+  // Added with the step-response fit: the fitted step (data unit), its sigma, the gain's sigma and
+  // the -3 dB frequency of |H| implied by natural_frequency_hz and damping_ratio.
+  double step_size = std::numeric_limits<double>::quiet_NaN();
+  double step_size_sigma = std::numeric_limits<double>::quiet_NaN();
+  double gain_sigma = std::numeric_limits<double>::quiet_NaN();
+  double bandwidth_hz = std::numeric_limits<double>::quiet_NaN();
+  std::string column;  // the pressure column fitted, e.g. "P1[Pa]"
 };
 
 }  // namespace probecal

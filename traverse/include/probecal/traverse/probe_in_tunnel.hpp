@@ -112,9 +112,10 @@ class ProbeInTunnel final : public SimulatedSignals {
   // Tunnel off / probe covered (false): q is zero, the transducers read their zero offsets
   // plus noise. For zero readings.
   void SetFlow(bool on);
-  // Makes what follows a function of (seed, key) and the time since `now` only: reseeds the
-  // noise and sets the drift phase to that of `key` nominal points into a run. A sweep calls it
-  // at each point, so a resumed sweep measures what an uninterrupted one would have.
+  // Makes what follows a function of (seed, key) and the time since `now` only: the noise of the
+  // n-th frame from now is a fixed function of (seed, key, n), and the drift phase is that of
+  // `key` nominal points into a run. A sweep calls it at each point, so a resumed sweep measures
+  // what an uninterrupted one would have.
   void BeginPoint(std::uint64_t key, Nanoseconds now);
 
  private:
@@ -128,8 +129,9 @@ class ProbeInTunnel final : public SimulatedSignals {
   std::vector<SimulatedChannel> channels_;
   int channel_count_;
   mutable std::mutex mutex_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> gauss_{0.0, 1.0};
+  [[nodiscard]] double Noise(std::int64_t tick, int slot) const;
+  std::uint64_t stream_;  // noise stream of the current point
+  std::int64_t frames_since_begin_ = 0;
   std::vector<double> lagged_;  // per simulated channel, Pa
   bool started_ = false;
   bool flow_on_ = true;

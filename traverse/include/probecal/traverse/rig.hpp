@@ -33,6 +33,13 @@ Status ConnectRig(Rig& rig);
 // Appends the frames of `from` to `to` (flags and missing frames combined).
 void AppendSamples(RigSamples& to, const RigSamples& from);
 
+// Continuous sampling for work that reads several stretches in a row (settling windows and
+// dwell chunks of one point): StartSampling once, ReadSamples for each stretch (whole blocks,
+// contiguous frames), StopSampling at the end. A failed read stops the scan.
+Status StartSampling(Rig& rig);
+Result<RigSamples> ReadSamples(Rig& rig, double seconds, std::stop_token stop = {});
+Status StopSampling(Rig& rig);
+
 // Scans for `seconds` (whole blocks) and converts to pressures; frames are appended in order.
 // Gaps, overflows and saturation are reported in the result's flags.
 Result<RigSamples> SampleRig(Rig& rig, double seconds, std::stop_token stop = {});
