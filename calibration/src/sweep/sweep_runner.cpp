@@ -185,21 +185,28 @@ class Runner {
     // are one contiguous record (StopSampling in SettleAndDwell).
     if (auto ok = traverse::StartSampling(rig_); !ok) return ok;
     if (p.mode == SettlePolicy::Mode::kSteady) {
-      std::optional<std::array<double, 5>> previous;
+      // Steady: every hole's window mean moved by less than the tolerance plus three standard
+      // errors of the difference (the noise of a short window must not read as settling).
+      std::optional<std::array<ChannelStatistics, 5>> previous;
       while (ToSeconds(clock_.Now() - t0) < p.max_s) {
         auto s = Read(p.window_s);
         if (!s) return std::unexpected(s.error());
-        std::array<double, 5> mean{};
+        std::array<ChannelStatistics, 5> now{};
         for (int h = 0; h < 5; ++h) {
-          for (double v : s->hole_pa[h]) mean[h] += v;
-          mean[h] /= std::max<std::size_t>(1, s->hole_pa[h].size());
+          now[h] = SeriesStatistics(s->hole_pa[h], options_.reduction.mad_threshold);
         }
         bool steady = previous.has_value();
         for (int h = 0; h < 5 && previous; ++h) {
-          steady = steady && std::abs(mean[h] - (*previous)[h]) <= p.tolerance_fraction * tunnel_q_;
+          const ChannelStatistics& a = (*previous)[h];
+          const ChannelStatistics& b = now[h];
+          const double noise = std::isfinite(a.sem) && std::isfinite(b.sem)
+                                   ? 3.0 * std::hypot(a.sem, b.sem)
+                                   : 0.0;
+          steady = steady &&
+                   std::abs(b.mean - a.mean) <= p.tolerance_fraction * tunnel_q_ + noise;
         }
         if (steady) break;
-        previous = mean;
+        previous = now;
       }
     }
     settle_s = ToSeconds(clock_.Now() - t0);

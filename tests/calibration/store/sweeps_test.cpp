@@ -47,7 +47,8 @@ class ProbeStoreSweeps : public ::testing::Test {
 };
 
 bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 TEST_F(ProbeStoreSweeps, PointAndRawSamplesRoundTripExactly) {

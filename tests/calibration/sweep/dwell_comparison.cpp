@@ -1,6 +1,7 @@
 #include "dwell_comparison.hpp"
 
 #include "probecal/calibration/fit.hpp"
+#include "probecal/calibration/replay_probe.hpp"
 #include "probecal/calibration/sweep_fit_data.hpp"
 #include "probecal/calibration/sweep_runner.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
@@ -8,13 +9,12 @@
 namespace probecal::calibration {
 namespace {
 
-Result<DwellRun> RunOne(const DwellSetup& setup, const DwellPolicy& dwell,
-                        const std::filesystem::path& db) {
+Result<DwellRun> RunOne(const DwellSetup& setup, const SettlePolicy& settle,
+                        const DwellPolicy& dwell, const std::filesystem::path& db) {
   SweepPlan plan;
   plan.grid.pitch = setup.pitch;
   plan.grid.yaw = setup.yaw;
-  plan.settle.mode = SettlePolicy::Mode::kFixed;
-  plan.settle.time_s = 1.0;
+  plan.settle = settle;
   plan.dwell = dwell;
   SweepGrid validation;
   validation.pitch = {setup.pitch.from_deg + 0.5 * setup.pitch.step_deg,
@@ -35,10 +35,17 @@ Result<DwellRun> RunOne(const DwellSetup& setup, const DwellPolicy& dwell,
   traverse::SimulatedRigOptions o;
   o.rig = traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
                                               traverse::ScannerKind::kDsa3217);
+  o.rig.scanner.rate_hz = setup.rate_hz;
+  o.rig.scanner.block_frames = static_cast<std::size_t>(setup.block_frames);
   o.tunnel.seed = setup.seed;
   o.tunnel.noise_pa = setup.noise_pa;
   o.tunnel.turbulence_fraction = setup.turbulence_fraction;
   o.tunnel.lag_time_constant_s = setup.lag_s;
+  if (!setup.probe_pcf.empty()) {
+    auto probe = ReplayProbeFromPcf(setup.probe_pcf);
+    if (!probe) return std::unexpected(probe.error());
+    o.probe = *probe;
+  }
   auto points = ExpandPlan(plan, o.rig.traverse.axes.kinematics);
   if (!points) return std::unexpected(points.error());
   SweepRecord record;
@@ -73,7 +80,10 @@ Result<DwellRun> RunOne(const DwellSetup& setup, const DwellPolicy& dwell,
   DwellRun run;
   run.sweep_s = summary.elapsed_s;
   run.points = static_cast<int>(stored->size());
-  for (const SweepPoint& p : *stored) run.dwell_s += p.dwell_s;
+  for (const SweepPoint& p : *stored) {
+    run.dwell_s += p.dwell_s;
+    run.settle_s += p.settle_s;
+  }
   ProbeDescription description;
   description.serial = "Kirk";
   const SpeedData speed = SpeedDataFromSweep(*stored, description.ports, "sweep");
@@ -94,9 +104,9 @@ Result<DwellComparison> CompareDwellPolicies(const DwellSetup& setup,
   fixed.time_s = 5.0;
   DwellPolicy adaptive = setup.adaptive;
   adaptive.mode = DwellPolicy::Mode::kAdaptive;
-  auto a = RunOne(setup, fixed, folder / "fixed.db");
+  auto a = RunOne(setup, setup.fixed_settle, fixed, folder / "fixed.db");
   if (!a) return std::unexpected(a.error());
-  auto b = RunOne(setup, adaptive, folder / "adaptive.db");
+  auto b = RunOne(setup, setup.adaptive_settle, adaptive, folder / "adaptive.db");
   if (!b) return std::unexpected(b.error());
   return DwellComparison{*a, *b};
 }

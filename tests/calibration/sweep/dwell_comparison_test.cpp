@@ -15,10 +15,12 @@ TEST(DwellComparison, AdaptiveIsThreeTimesFasterAndAsAccurate) {
   DwellSetup setup;
   setup.pitch = {-12.0, 12.0, 4.0};
   setup.yaw = {-12.0, 12.0, 4.0};
-  setup.adaptive.target_sem = 4e-4;
-  setup.adaptive.min_s = 0.5;
+  setup.adaptive.target_sem = 2e-3;
+  setup.adaptive.min_s = 0.3;
   setup.adaptive.max_s = 5.0;
-  setup.adaptive.chunk_s = 0.5;
+  setup.adaptive.chunk_s = 0.2;
+  setup.probe_pcf = std::string(PROBECAL_TEST_DATA_DIR) +
+                    "/calibration/aeroprobe-nasa-16328/16328-11/16328-11_M150.csv";
   auto r = CompareDwellPolicies(setup, folder);
   std::filesystem::remove_all(folder);
   ASSERT_TRUE(r) << r.error().ToString();
@@ -26,9 +28,12 @@ TEST(DwellComparison, AdaptiveIsThreeTimesFasterAndAsAccurate) {
   EXPECT_GE(speedup, 3.0) << r->fixed.sweep_s << " s vs " << r->adaptive.sweep_s << " s";
   EXPECT_LE(r->adaptive.alpha_rmse_deg, 1.1 * r->fixed.alpha_rmse_deg);
   EXPECT_LE(r->adaptive.beta_rmse_deg, 1.1 * r->fixed.beta_rmse_deg);
-  std::printf("fixed %.0f s, alpha %.4f beta %.4f deg; adaptive %.0f s, alpha %.4f beta %.4f deg\n",
-              r->fixed.sweep_s, r->fixed.alpha_rmse_deg, r->fixed.beta_rmse_deg,
-              r->adaptive.sweep_s, r->adaptive.alpha_rmse_deg, r->adaptive.beta_rmse_deg);
+  for (const DwellRun* run : {&r->fixed, &r->adaptive}) {
+    std::printf("%s: %d points, sweep %.0f s (settle %.0f s, dwell %.0f s), RMSE alpha %.4f beta "
+                "%.4f deg\n",
+                run == &r->fixed ? "fixed 5 s" : "adaptive", run->points, run->sweep_s,
+                run->settle_s, run->dwell_s, run->alpha_rmse_deg, run->beta_rmse_deg);
+  }
 }
 
 }  // namespace
