@@ -1,21 +1,41 @@
 #!/bin/sh
-# The main job: install what is missing, build, then fit a bundled real Aeroprobe calibration
-# file, print its validation table, apply the calibration to the file's validation points, and
-# drive the simulated rig (VXM traverse + DSA3217 scanner, virtual time) through a bench check.
+# The main job: install what is missing, build, then run the headless demo on the simulated rig:
+# a bench check of the rig, a calibration sweep of probe "Kirk" (coarse grid, adaptive dwell,
+# virtual time) into the embedded SQLite probe library, the fit validated on points it never saw
+# (stored as Kirk's version 1), and its export as JSON and MATLAB .mat for the flight pipeline.
+# Also fits one bundled real Aeroprobe calibration file and applies it.
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build --target probecal
-mkdir -p build/demo
-PCF=tests/data/calibration/aeroprobe-nasa-16328/16328-1/16328-1_M100.csv
-echo "== probecal fit: probe 16328-1 at Mach 0.10 (490 calibration points, 95 validation points)"
-./build/app/probecal fit --pcf "$PCF" -o build/demo/16328-1.cal.json
-echo "== probecal apply: the calibration applied to the 95 validation points"
-./build/app/probecal pcf-export --pcf "$PCF" -o build/demo/16328-1-validation.csv
-./build/app/probecal apply --calibration build/demo/16328-1.cal.json \
-  --input build/demo/16328-1-validation.csv -o build/demo/16328-1-flow.csv
-head -4 build/demo/16328-1-flow.csv | cut -c1-160
+P=./build/app/probecal
+D=build/demo
+rm -rf "$D"
+mkdir -p "$D"
+DB="$D/probecal.db"
+RIG=resources/rigs/lab-vxm-dsa3217.json
 echo "== probecal rig --simulated: home, move to flow angles alpha 4, beta -2 deg, sample 1 s"
-./build/app/probecal rig --config resources/rigs/lab-vxm-dsa3217.json --simulated \
-  status home flow 4 -2 sample 1 status
+$P rig --config "$RIG" --simulated status home flow 4 -2 sample 1 status
+echo "== probecal sweep: probe Kirk on the simulated rig (virtual time), points into $DB"
+$P probe add Kirk --serial SIM-001 --notes "demo probe (simulated Aeroprobe 16328-11)" --db "$DB"
+$P sweep --rig "$RIG" --plan resources/plans/demo-coarse.json --probe Kirk --db "$DB" \
+  --simulated --seed 1 \
+  --sim-probe tests/data/calibration/aeroprobe-nasa-16328/16328-11/16328-11_M150.csv --preview
+$P sweep --rig "$RIG" --plan resources/plans/demo-coarse.json --probe Kirk --db "$DB" \
+  --simulated --seed 1 \
+  --sim-probe tests/data/calibration/aeroprobe-nasa-16328/16328-11/16328-11_M150.csv
+echo "== probecal fit --probe Kirk: validated on the sweep's validation points, stored as a version"
+$P fit --probe Kirk --db "$DB"
+echo "== probecal export: JSON and MATLAB .mat for the flight pipeline"
+$P export --probe Kirk --format json -o "$D/Kirk.cal.json" --db "$DB"
+$P export --probe Kirk --format mat -o "$D/Kirk.cal.mat" --db "$DB"
+$P probe show Kirk --db "$DB"
+PCF=tests/data/calibration/aeroprobe-nasa-16328/16328-1/16328-1_M100.csv
+echo "== probecal fit: real probe 16328-1 at Mach 0.10 (490 calibration points, 95 validation points)"
+$P fit --pcf "$PCF" -o "$D/16328-1.cal.json"
+echo "== probecal apply: the calibration applied to the 95 validation points"
+$P pcf-export --pcf "$PCF" -o "$D/16328-1-validation.csv"
+$P apply --calibration "$D/16328-1.cal.json" --input "$D/16328-1-validation.csv" \
+  -o "$D/16328-1-flow.csv"
+head -4 "$D/16328-1-flow.csv" | cut -c1-160

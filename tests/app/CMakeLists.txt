@@ -40,3 +40,10 @@ probecal_add_gtest(probecal_sweep_crash_tests
 target_compile_definitions(probecal_sweep_crash_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
                                                               PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(probecal_sweep_crash_tests probecal)
+
+# Issue #4 acceptance 3 and 4 from the command line: versions, compare, export/import/apply.
+probecal_add_gtest(probecal_library_cli_tests
+  SOURCES library_cli_test.cpp
+  LIBS probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_library_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>")
+add_dependencies(probecal_library_cli_tests probecal)

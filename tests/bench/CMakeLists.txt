@@ -9,3 +9,13 @@ target_link_libraries(probecal_bench PRIVATE
 target_compile_definitions(probecal_bench PRIVATE
   PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
 probecal_target_defaults(probecal_bench)
+
+# Virtual-time sweep comparison (issue #4 acceptance 2): a bench command, not Google Benchmark.
+add_executable(probecal_sweep_dwell_bench
+  sweep_dwell_bench.cpp
+  ../calibration/sweep/dwell_comparison.cpp)
+target_link_libraries(probecal_sweep_dwell_bench PRIVATE probecal::calibration probecal::traverse
+                                                         probecal::core)
+target_compile_definitions(probecal_sweep_dwell_bench PRIVATE
+  PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
+probecal_target_defaults(probecal_sweep_dwell_bench)
