@@ -49,8 +49,8 @@ Result<calibration::CalibrationDocument> Stored(calibration::ProbeStore& store,
   auto record = store.GetCalibration(probe->id, version);
   if (!record) return std::unexpected(record.error());
   return calibration::ParseCalibrationJson(
-      record->document_json, store.path().string() + "#" + probe_name + "/v" +
-                                 std::to_string(record->version));
+      record->document_json,
+      store.path().string() + "#" + probe_name + "/v" + std::to_string(record->version));
 }
 
 void PrintStats(const char* name, const calibration::DifferenceStats& s, double scale,
@@ -67,12 +67,14 @@ int RunExportCalibration(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
       QStringLiteral("Export a library calibration for the flight pipeline (JSON, CSV, .mat)."));
-  parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("version"), QStringLiteral("Version (default: latest)."),
                     QStringLiteral("N")});
-  parser.addOption({QStringLiteral("format"), QStringLiteral("json, csv or mat."),
-                    QStringLiteral("FORMAT")});
-  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")}, QStringLiteral("Output file."),
+  parser.addOption(
+      {QStringLiteral("format"), QStringLiteral("json, csv or mat."), QStringLiteral("FORMAT")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("Output file."),
                     QStringLiteral("FILE")});
   AddDbOption(parser);
   int code = 0;
@@ -118,7 +120,8 @@ int RunCompare(const QStringList& arguments) {
       "Difference of two calibration versions at equal measured coefficients (B - A)."));
   parser.addPositionalArgument(QStringLiteral("A"), QStringLiteral("Version A."));
   parser.addPositionalArgument(QStringLiteral("B"), QStringLiteral("Version B."));
-  parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("probe-b"),
                     QStringLiteral("Version B is of this probe (default: the same)."),
                     QStringLiteral("NAME")});
@@ -192,7 +195,8 @@ int ImportCalibration(const QStringList& arguments) {
   parser.setApplicationDescription(
       QStringLiteral("Store a calibration file (JSON, CSV or .mat) as the probe's next version."));
   parser.addPositionalArgument(QStringLiteral("file"), QStringLiteral("Calibration file."));
-  parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   AddDbOption(parser);
   parser.addHelpOption();
   QStringList argv = arguments.mid(1);
@@ -203,7 +207,8 @@ int ImportCalibration(const QStringList& arguments) {
     return kExitOk;
   }
   if (parser.positionalArguments().size() != 1 || !parser.isSet(QStringLiteral("probe"))) {
-    return FailUsage("import", QStringLiteral("usage: probecal import calibration FILE --probe NAME"));
+    return FailUsage("import",
+                     QStringLiteral("usage: probecal import calibration FILE --probe NAME"));
   }
   const QString file = parser.positionalArguments()[0];
   auto format = FormatOf({}, file);

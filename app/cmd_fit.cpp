@@ -8,10 +8,10 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "fit_options.hpp"
-#include "store_support.hpp"
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/core/file_io.hpp"
+#include "store_support.hpp"
 
 namespace probecal::app {
 namespace {

@@ -33,13 +33,15 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
     const bool found = std::any_of(chosen.begin(), chosen.end(),
                                    [&](const auto& s) { return QString::number(s.id) == id; });
     if (!found) {
-      return Fail("fit", Error{ErrorCode::kInvalidArgument,
-                               "probe " + probe->name + " has no sweep " + id.toStdString()});
+      return Fail("fit", MakeError(ErrorCode::kInvalidArgument,
+                                   "probe " + probe->name + " has no sweep " + id.toStdString())
+                             .error());
     }
   }
   if (chosen.empty()) {
-    return Fail("fit", Error{ErrorCode::kInvalidArgument,
-                             "probe " + probe->name + " has no complete sweep to fit"});
+    return Fail("fit", MakeError(ErrorCode::kInvalidArgument,
+                                 "probe " + probe->name + " has no complete sweep to fit")
+                           .error());
   }
   ProbeDescription description;
   description.serial = probe->serial.empty() ? probe->name : probe->serial;
@@ -58,13 +60,15 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
         *points, description.ports, "sweep " + std::to_string(s.id) + " (" + s.source + ")",
         &skipped);
     if (skipped > 0) {
-      std::fprintf(stderr, "probecal fit: sweep %lld: %d points without complete pressures skipped\n",
+      std::fprintf(stderr,
+                   "probecal fit: sweep %lld: %d points without complete pressures skipped\n",
                    static_cast<long long>(s.id), skipped);
     }
     const long key = std::lround(d.mach_nominal / 0.005);
     auto [it, fresh] = by_mach.try_emplace(key, d);
     if (!fresh) {
-      auto append = [](calibration::CalibrationPoints& to, const calibration::CalibrationPoints& from) {
+      auto append = [](calibration::CalibrationPoints& to,
+                       const calibration::CalibrationPoints& from) {
         auto cat = [](auto& a, const auto& b) { a.insert(a.end(), b.begin(), b.end()); };
         cat(to.alpha_deg, from.alpha_deg), cat(to.beta_deg, from.beta_deg);
         cat(to.cone_deg, from.cone_deg), cat(to.roll_deg, from.roll_deg);

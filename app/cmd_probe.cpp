@@ -16,8 +16,13 @@ namespace probecal::app {
 namespace {
 
 nlohmann::json ProbeJson(const calibration::ProbeRecord& p) {
-  return {{"id", p.id},         {"name", p.name},   {"serial", p.serial}, {"holes", p.holes},
-          {"geometry", p.geometry}, {"notes", p.notes}, {"created", p.created_utc}};
+  return {{"id", p.id},
+          {"name", p.name},
+          {"serial", p.serial},
+          {"holes", p.holes},
+          {"geometry", p.geometry},
+          {"notes", p.notes},
+          {"created", p.created_utc}};
 }
 
 nlohmann::json CalibrationJson(const calibration::CalibrationRecord& c) {
@@ -26,8 +31,8 @@ nlohmann::json CalibrationJson(const calibration::CalibrationRecord& c) {
     validation = nlohmann::json::parse(c.validation_json);
   } catch (const nlohmann::json::exception&) {
   }
-  return {{"version", c.version},     {"method", c.method},     {"definition", c.definition},
-          {"sweeps", c.sweep_ids},    {"software", c.software}, {"created", c.created_utc},
+  return {{"version", c.version},    {"method", c.method},     {"definition", c.definition},
+          {"sweeps", c.sweep_ids},   {"software", c.software}, {"created", c.created_utc},
           {"validation", validation}};
 }
 
@@ -46,11 +51,12 @@ int ProbeAdd(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral("Add a probe to the library."));
   parser.addPositionalArgument(QStringLiteral("name"), QStringLiteral("Probe name, e.g. Kirk."));
-  parser.addOption({QStringLiteral("serial"), QStringLiteral("Serial number."), QStringLiteral("S")});
+  parser.addOption(
+      {QStringLiteral("serial"), QStringLiteral("Serial number."), QStringLiteral("S")});
   parser.addOption({QStringLiteral("holes"), QStringLiteral("Number of holes (5)."),
                     QStringLiteral("N"), QStringLiteral("5")});
-  parser.addOption({QStringLiteral("geometry"), QStringLiteral("Tip shape and size."),
-                    QStringLiteral("TEXT")});
+  parser.addOption(
+      {QStringLiteral("geometry"), QStringLiteral("Tip shape and size."), QStringLiteral("TEXT")});
   parser.addOption({QStringLiteral("notes"), QStringLiteral("Notes."), QStringLiteral("TEXT")});
   AddDbOption(parser);
   parser.addHelpOption();
@@ -184,7 +190,8 @@ int RunProbe(const QStringList& arguments) {
 int RunCalibrations(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral("List the calibration versions of a probe."));
-  parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print JSON.")});
   AddDbOption(parser);
   int code = 0;
@@ -222,7 +229,8 @@ int RunImport(const QStringList& arguments) {
   parser.setApplicationDescription(
       QStringLiteral("Store Aeroprobe PCF files as sweeps of a probe (created if missing)."));
   parser.addPositionalArgument(QStringLiteral("files"), QStringLiteral("PCF files."));
-  parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   AddDbOption(parser);
   parser.addHelpOption();
   QStringList argv = arguments.mid(1);
@@ -257,8 +265,8 @@ int RunImport(const QStringList& arguments) {
     std::printf("probe %s created (serial %s)\n", name.c_str(), p.serial.c_str());
   }
   for (std::size_t i = 0; i < pcfs.size(); ++i) {
-    auto sweep = calibration::ImportPcfAsSweep(*store, probe->id, pcfs[i],
-                                               DescribeSource(files[static_cast<int>(i)].toStdString()));
+    auto sweep = calibration::ImportPcfAsSweep(
+        *store, probe->id, pcfs[i], DescribeSource(files[static_cast<int>(i)].toStdString()));
     if (!sweep) return Fail("import", sweep.error());
     std::printf("sweep %lld: %s, %d points (Mach %.3f)\n", static_cast<long long>(sweep->id),
                 files[static_cast<int>(i)].toStdString().c_str(), sweep->planned_points,

@@ -17,6 +17,7 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/step_response_file.hpp"
 #include "probecal/core/step_response_fit.hpp"
+#include "store_support.hpp"
 
 namespace probecal::app {
 namespace {
@@ -180,6 +181,10 @@ int RunStepResponse(const QStringList& arguments) {
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
                     QStringLiteral("With --simulate: write the synthetic record to this CSV."),
                     QStringLiteral("FILE.csv")});
+  parser.addOption({QStringLiteral("probe"),
+                    QStringLiteral("Store the result with this library probe."),
+                    QStringLiteral("NAME")});
+  AddDbOption(parser);
   parser.addHelpOption();
   QStringList argv = arguments;
   argv[0] = QStringLiteral("probecal ") + QString::fromLatin1(kCommand);
@@ -294,6 +299,17 @@ int RunStepResponse(const QStringList& arguments) {
                 Error{ErrorCode::kNumerical, "the fit did not converge to a trustworthy result",
                       record.source, 0, -1},
                 kExitFailure);
+  }
+  if (parser.isSet(QStringLiteral("probe"))) {  // only a trustworthy fit is stored
+    auto store = OpenStore(parser);
+    if (!store) return Fail(kCommand, store.error());
+    auto probe = store->FindProbe(parser.value(QStringLiteral("probe")).toStdString());
+    if (!probe) return Fail(kCommand, probe.error());
+    if (auto ok = store->SaveFrequencyResponse(probe->id, fit->response); !ok) {
+      return Fail(kCommand, ok.error(), kExitFailure);
+    }
+    std::fprintf(parser.isSet(QStringLiteral("json")) ? stderr : stdout, "stored with probe %s\n",
+                 probe->name.c_str());
   }
   return kExitOk;
 }

@@ -80,14 +80,14 @@ int RunSweep(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
       "Run a calibration sweep and store every point; --resume ID continues an interrupted one."));
-  parser.addOption({QStringLiteral("rig"), QStringLiteral("Rig configuration."),
-                    QStringLiteral("RIG.json")});
-  parser.addOption({QStringLiteral("plan"), QStringLiteral("Sweep plan."),
-                    QStringLiteral("PLAN.json")});
+  parser.addOption(
+      {QStringLiteral("rig"), QStringLiteral("Rig configuration."), QStringLiteral("RIG.json")});
+  parser.addOption(
+      {QStringLiteral("plan"), QStringLiteral("Sweep plan."), QStringLiteral("PLAN.json")});
   parser.addOption({QStringLiteral("probe"), QStringLiteral("Probe name in the library."),
                     QStringLiteral("NAME")});
-  parser.addOption({QStringLiteral("resume"), QStringLiteral("Continue this sweep."),
-                    QStringLiteral("ID")});
+  parser.addOption(
+      {QStringLiteral("resume"), QStringLiteral("Continue this sweep."), QStringLiteral("ID")});
   parser.addOption({QStringLiteral("simulated"),
                     QStringLiteral("Use the in-process simulated rig (virtual time).")});
   parser.addOption({QStringLiteral("seed"), QStringLiteral("Simulator seed (1)."),
@@ -151,8 +151,8 @@ int RunSweep(const QStringList& arguments) {
     auto r = store->GetSweep(id);
     if (!r) return Fail("sweep", r.error());
     if (r->status == calibration::SweepStatus::kComplete) {
-      return Fail("sweep", Error{ErrorCode::kInvalidArgument,
-                                 "sweep " + std::to_string(id) + " is complete; nothing to resume"});
+      const std::string what = "sweep " + std::to_string(id) + " is complete; nothing to resume";
+      return Fail("sweep", MakeError(ErrorCode::kInvalidArgument, what).error());
     }
     record = *r;
     auto s = SetupFromRecord(record);
@@ -226,7 +226,8 @@ int RunSweep(const QStringList& arguments) {
     if (std::fgetc(stdin) == EOF) return MakeError(ErrorCode::kCancelled, "no operator answer");
     return {};
   };
-  if (sim) hooks.begin_point = [&](int index) { sim->BeginPoint(static_cast<std::uint64_t>(index)); };
+  if (sim)
+    hooks.begin_point = [&](int index) { sim->BeginPoint(static_cast<std::uint64_t>(index)); };
   const ProgressCallback progress = StderrProgress(parser.isSet(QStringLiteral("progress")));
   const bool events = parser.isSet(QStringLiteral("events"));
   hooks.on_event = [&](const calibration::SweepEvent& e) {

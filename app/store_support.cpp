@@ -11,10 +11,10 @@ void AddDbOption(QCommandLineParser& parser) {
 }
 
 Result<calibration::ProbeStore> OpenStore(const QCommandLineParser& parser) {
-  const std::filesystem::path path = parser.isSet(QStringLiteral("db"))
-                                         ? std::filesystem::path(
-                                               parser.value(QStringLiteral("db")).toStdString())
-                                         : calibration::ProbeStore::DefaultPath();
+  const std::filesystem::path path =
+      parser.isSet(QStringLiteral("db"))
+          ? std::filesystem::path(parser.value(QStringLiteral("db")).toStdString())
+          : calibration::ProbeStore::DefaultPath();
   return calibration::ProbeStore::Open(path);
 }
 

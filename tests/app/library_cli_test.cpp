@@ -13,7 +13,8 @@ namespace {
 using probecal::cli_test::Cli;
 using probecal::cli_test::CommandResult;
 
-const std::string kData = std::string(PROBECAL_TEST_DATA_DIR) + "/calibration/aeroprobe-nasa-16328/";
+const std::string kData =
+    std::string(PROBECAL_TEST_DATA_DIR) + "/calibration/aeroprobe-nasa-16328/";
 
 TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   const std::string db = " --db '" + Path("lib.db") + "'";
@@ -22,8 +23,8 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   const CommandResult imp = Probecal("import pcf '" + kData + "16328-11/16328-11_M100.csv' '" +
                                      kData + "16328-11/16328-11_M200.csv' --probe Kirk" + db);
   ASSERT_EQ(imp.code, 0) << imp.err;
-  ASSERT_EQ(Probecal("import pcf '" + kData + "16328-12/16328-12_M100.csv' --probe Spock" + db).code,
-            0);
+  ASSERT_EQ(
+      Probecal("import pcf '" + kData + "16328-12/16328-12_M100.csv' --probe Spock" + db).code, 0);
   // Kirk v1 from both speeds (poly), v2 from the same sweeps with the local method; Spock v1.
   const CommandResult v1 = Probecal("fit --probe Kirk" + db);
   ASSERT_EQ(v1.code, 0) << v1.err;
@@ -36,7 +37,8 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   ASSERT_EQ(versions.size(), 2U);
   EXPECT_EQ(versions[1]["version"], 2);
   EXPECT_EQ(versions[1]["method"], "local");
-  EXPECT_EQ(nlohmann::json::parse(Probecal("calibrations --probe Spock --json" + db).out).size(), 1U);
+  EXPECT_EQ(nlohmann::json::parse(Probecal("calibrations --probe Spock --json" + db).out).size(),
+            1U);
 
   const CommandResult cmp = Probecal("compare --probe Kirk 1 2 --json" + db);
   ASSERT_EQ(cmp.code, 0) << cmp.err;
@@ -72,8 +74,8 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
     ++version;
     EXPECT_NE(i.out.find("version " + std::to_string(version)), std::string::npos) << i.out;
     const std::string back = Path(std::string("back-") + format + ".json");
-    ASSERT_EQ(Probecal("export --probe Kirk --version " + std::to_string(version) + " -o '" +
-                       back + "'" + db)
+    ASSERT_EQ(Probecal("export --probe Kirk --version " + std::to_string(version) + " -o '" + back +
+                       "'" + db)
                   .code,
               0);
     const std::string out = Path(std::string("flow-") + format + ".csv");
@@ -85,6 +87,19 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   }
 }
 
+// The frequency response of a probe's pressure chain is stored with the probe.
+TEST_F(Cli, StepResponseIsStoredWithTheProbe) {
+  const std::string db = " --db '" + Path("lib.db") + "'";
+  ASSERT_EQ(Probecal("probe add Kirk" + db).code, 0);
+  const CommandResult r = Probecal("step-response --simulate 60,0.35 --seed 3 --probe Kirk" + db);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto show = nlohmann::json::parse(Probecal("probe show Kirk --json" + db).out);
+  ASSERT_TRUE(show.contains("frequency_response"));
+  EXPECT_NEAR(show["frequency_response"]["natural_frequency_hz"].get<double>(), 60.0, 1.2);
+  EXPECT_NEAR(show["frequency_response"]["damping_ratio"].get<double>(), 0.35, 0.007);
+  EXPECT_EQ(Probecal("step-response --simulate 60,0.35 --probe Nobody" + db).code, 2);
+}
+
 TEST_F(Cli, LibraryBadInput) {
   const std::string db = " --db '" + Path("lib.db") + "'";
   ASSERT_EQ(Probecal("probe add Kirk" + db).code, 0);
@@ -93,7 +108,8 @@ TEST_F(Cli, LibraryBadInput) {
   EXPECT_FALSE(std::filesystem::exists(Path("x.json")));
   EXPECT_EQ(Probecal("export --probe Nobody -o '" + Path("x.json") + "'" + db).code, 2);
   Write("bad.csv", "not a calibration\n");
-  const CommandResult bad = Probecal("import calibration '" + Path("bad.csv") + "' --probe Kirk" + db);
+  const CommandResult bad =
+      Probecal("import calibration '" + Path("bad.csv") + "' --probe Kirk" + db);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("bad.csv:1"), std::string::npos) << bad.err;
   Write("text.db", "this is not sqlite");

@@ -87,8 +87,8 @@ double LargestDifference(const nlohmann::json& a, const nlohmann::json& b) {
   if (a.is_array() || a.is_object()) {
     if (a.size() != b.size()) return -1.0;
     for (auto it = a.begin(); it != a.end(); ++it) {
-      const nlohmann::json& other = a.is_array() ? b[static_cast<std::size_t>(std::distance(a.begin(), it))]
-                                                 : b.at(it.key());
+      const nlohmann::json& other =
+          a.is_array() ? b[static_cast<std::size_t>(std::distance(a.begin(), it))] : b.at(it.key());
       const double d = LargestDifference(*it, other);
       if (d < 0.0) return d;
       worst = std::max(worst, d);
@@ -117,8 +117,9 @@ TEST_F(Cli, SweepSurvivesSigkillAndResumesToTheSameCalibration) {
     ASSERT_LT(++runs, 200) << "the sweep finished before it was killed often enough";
     std::vector<std::string> args;
     if (sweep_id.empty()) {
-      args = {"sweep", "--rig", kLabRig, "--plan", Path("plan.json"), "--probe", "Kirk",
-              "--simulated", "--seed", "9", "--events", "--db", db};
+      args = {"sweep", "--rig",       kLabRig,  "--plan", Path("plan.json"), "--probe",
+              "Kirk",  "--simulated", "--seed", "9",      "--events",        "--db",
+              db};
     } else {
       args = {"sweep", "--resume", sweep_id, "--events", "--db", db};
     }
@@ -160,7 +161,8 @@ TEST_F(Cli, SweepSurvivesSigkillAndResumesToTheSameCalibration) {
   auto points = store->LoadPoints(record->id);
   ASSERT_TRUE(points);
   ASSERT_EQ(static_cast<int>(points->size()), record->planned_points);
-  for (std::size_t i = 0; i < points->size(); ++i) EXPECT_EQ((*points)[i].index, static_cast<int>(i));
+  for (std::size_t i = 0; i < points->size(); ++i)
+    EXPECT_EQ((*points)[i].index, static_cast<int>(i));
   auto zeros = store->LoadZeros(record->id);
   ASSERT_TRUE(zeros);
   EXPECT_EQ(zeros->size(), 2U);  // before and after, each once
@@ -168,8 +170,8 @@ TEST_F(Cli, SweepSurvivesSigkillAndResumesToTheSameCalibration) {
   // The same calibration from both databases.
   const CommandResult fa = Probecal("fit --probe Kirk --db '" + Path("whole.db") + "' -o '" +
                                     Path("whole.cal.json") + "' --json");
-  const CommandResult fb = Probecal("fit --probe Kirk --db '" + db + "' -o '" +
-                                    Path("crash.cal.json") + "' --json");
+  const CommandResult fb =
+      Probecal("fit --probe Kirk --db '" + db + "' -o '" + Path("crash.cal.json") + "' --json");
   ASSERT_EQ(fa.code, 0) << fa.err;
   ASSERT_EQ(fb.code, 0) << fb.err;
   const auto a = nlohmann::json::parse(probecal::ReadFileBytes(Path("whole.cal.json")).value());
@@ -180,8 +182,8 @@ TEST_F(Cli, SweepSurvivesSigkillAndResumesToTheSameCalibration) {
   EXPECT_LT(coefficients, 1e-6) << "largest difference of a calibration number";
   EXPECT_GE(validation, 0.0);
   EXPECT_LT(validation, 1e-6);
-  std::printf("kills %d + %d in a commit over %d runs; largest calibration difference %.3g\n", kills,
-              commit_crashes, runs, coefficients);
+  std::printf("kills %d + %d in a commit over %d runs; largest calibration difference %.3g\n",
+              kills, commit_crashes, runs, coefficients);
 }
 
 }  // namespace

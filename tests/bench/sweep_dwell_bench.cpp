@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const DwellRun* run : {&r->fixed, &r->adaptive}) {
-    std::printf("%-10s %5d points  sweep %7.0f s  settle %6.0f s  dwell %6.0f s  "
-                "RMSE alpha %.4f beta %.4f deg\n",
-                run == &r->fixed ? "fixed 5 s" : "adaptive", run->points, run->sweep_s,
-                run->settle_s, run->dwell_s, run->alpha_rmse_deg, run->beta_rmse_deg);
+    std::printf(
+        "%-10s %5d points  sweep %7.0f s  settle %6.0f s  dwell %6.0f s  "
+        "RMSE alpha %.4f beta %.4f deg\n",
+        run == &r->fixed ? "fixed 5 s" : "adaptive", run->points, run->sweep_s, run->settle_s,
+        run->dwell_s, run->alpha_rmse_deg, run->beta_rmse_deg);
   }
   std::printf("speed-up %.2fx; RMSE ratio alpha %.3f beta %.3f\n",
               r->fixed.sweep_s / r->adaptive.sweep_s,

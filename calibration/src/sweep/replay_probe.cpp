@@ -18,8 +18,8 @@ Result<std::shared_ptr<const traverse::ProbeModel>> ReplayProbeFromPcf(
       return std::unexpected(
           Error{ErrorCode::kParse, "the reference Pt is not positive", path.string(), p.line, -1});
     }
-    const FlowAngles a = FlowAnglesFromConeRoll(
-        ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
+    const FlowAngles a =
+        FlowAnglesFromConeRoll(ConeRoll{units::DegToRad(p.cone_deg), units::DegToRad(p.roll_deg)});
     auto c = [&](int hole) { return p.port_pa[static_cast<std::size_t>(hole - 1)] / p.total_pa; };
     points.push_back({units::RadToDeg(a.alpha_rad), units::RadToDeg(a.beta_rad),
                       HolePressures{c(ports.centre), c(ports.right), c(ports.left), c(ports.down),

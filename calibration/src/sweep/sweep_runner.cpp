@@ -199,11 +199,9 @@ class Runner {
         for (int h = 0; h < 5 && previous; ++h) {
           const ChannelStatistics& a = (*previous)[h];
           const ChannelStatistics& b = now[h];
-          const double noise = std::isfinite(a.sem) && std::isfinite(b.sem)
-                                   ? 3.0 * std::hypot(a.sem, b.sem)
-                                   : 0.0;
-          steady = steady &&
-                   std::abs(b.mean - a.mean) <= p.tolerance_fraction * tunnel_q_ + noise;
+          const double noise =
+              std::isfinite(a.sem) && std::isfinite(b.sem) ? 3.0 * std::hypot(a.sem, b.sem) : 0.0;
+          steady = steady && std::abs(b.mean - a.mean) <= p.tolerance_fraction * tunnel_q_ + noise;
         }
         if (steady) break;
         previous = now;

@@ -42,9 +42,9 @@ Result<DwellRun> RunOne(const DwellSetup& setup, const SettlePolicy& settle,
   o.tunnel.turbulence_fraction = setup.turbulence_fraction;
   o.tunnel.lag_time_constant_s = setup.lag_s;
   if (!setup.probe_pcf.empty()) {
-    auto probe = ReplayProbeFromPcf(setup.probe_pcf);
-    if (!probe) return std::unexpected(probe.error());
-    o.probe = *probe;
+    auto replay = ReplayProbeFromPcf(setup.probe_pcf);
+    if (!replay) return std::unexpected(replay.error());
+    o.probe = *replay;
   }
   auto points = ExpandPlan(plan, o.rig.traverse.axes.kinematics);
   if (!points) return std::unexpected(points.error());

@@ -1,7 +1,7 @@
 // Adaptive dwell against the fixed 5 s dwell of paper 001 on the simulated rig in virtual time
 // (issue #4 acceptance 2): the same grid, simulated probe and seed; total sweep time on the rig
-// clock and the validated alpha/beta RMSE of the fitted calibration. Used by a test (small grid) and by
-// the bench command probecal_sweep_dwell_bench (docs/PERFORMANCE.md).
+// clock and the validated alpha/beta RMSE of the fitted calibration. Used by a test (small grid)
+// and by the bench command probecal_sweep_dwell_bench (docs/PERFORMANCE.md).
 #pragma once
 
 #include <filesystem>
@@ -13,7 +13,7 @@
 namespace probecal::calibration {
 
 struct DwellRun {
-  double sweep_s = 0.0;  // rig clock, from connect to the last point
+  double sweep_s = 0.0;   // rig clock, from connect to the last point
   double dwell_s = 0.0;   // summed dwell of all points
   double settle_s = 0.0;  // summed settling of all points
   double alpha_rmse_deg = 0.0;
@@ -29,7 +29,7 @@ struct DwellComparison {
 struct DwellSetup {
   AngleRange pitch{-15.0, 15.0, 3.0};
   AngleRange yaw{-18.0, 18.0, 3.0};
-  double noise_pa = 1.0;              // transducer noise, rms
+  double noise_pa = 1.0;               // transducer noise, rms
   double turbulence_fraction = 0.003;  // of q, rms
   double lag_s = 0.15;                 // tube + transducer time constant
   std::uint64_t seed = 5;

@@ -9,8 +9,8 @@ namespace probecal::calibration {
 namespace {
 
 TEST(DwellComparison, AdaptiveIsThreeTimesFasterAndAsAccurate) {
-  const auto folder = std::filesystem::temp_directory_path() /
-                      ("probecal-dwell-" + std::to_string(::getpid()));
+  const auto folder =
+      std::filesystem::temp_directory_path() / ("probecal-dwell-" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);
   DwellSetup setup;
   setup.pitch = {-12.0, 12.0, 4.0};
@@ -29,10 +29,11 @@ TEST(DwellComparison, AdaptiveIsThreeTimesFasterAndAsAccurate) {
   EXPECT_LE(r->adaptive.alpha_rmse_deg, 1.1 * r->fixed.alpha_rmse_deg);
   EXPECT_LE(r->adaptive.beta_rmse_deg, 1.1 * r->fixed.beta_rmse_deg);
   for (const DwellRun* run : {&r->fixed, &r->adaptive}) {
-    std::printf("%s: %d points, sweep %.0f s (settle %.0f s, dwell %.0f s), RMSE alpha %.4f beta "
-                "%.4f deg\n",
-                run == &r->fixed ? "fixed 5 s" : "adaptive", run->points, run->sweep_s,
-                run->settle_s, run->dwell_s, run->alpha_rmse_deg, run->beta_rmse_deg);
+    std::printf(
+        "%s: %d points, sweep %.0f s (settle %.0f s, dwell %.0f s), RMSE alpha %.4f beta "
+        "%.4f deg\n",
+        run == &r->fixed ? "fixed 5 s" : "adaptive", run->points, run->sweep_s, run->settle_s,
+        run->dwell_s, run->alpha_rmse_deg, run->beta_rmse_deg);
   }
 }
 

@@ -99,9 +99,8 @@ class SweepRunnerTest : public ::testing::Test {
   }
 
   fs::path dir_;
-  traverse::RigConfig rig_config_ =
-      traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
-                                          traverse::ScannerKind::kDsa3217);
+  traverse::RigConfig rig_config_ = traverse::DefaultSimulatedRigConfig(
+      traverse::ControllerKind::kVxm, traverse::ScannerKind::kDsa3217);
   traverse::RigConfig last_sim_config_;
 };
 
@@ -207,8 +206,9 @@ TEST_F(SweepRunnerTest, AbortedAndResumedSweepEqualsAnUninterruptedOne) {
         auto rb = parts.store.LoadRawSamples(parts.sweep_id, static_cast<int>(i));
         ADD_FAILURE() << "point " << i << " role " << r << ": " << x << " vs " << y << " frames "
                       << ra->first_frame << "+" << ra->frames() << " vs " << rb->first_frame << "+"
-                      << rb->frames() << " started " << (*a)[i].started_ns << " vs " << (*p)[i].started_ns
-                      << " first " << ra->pa[0][0] << " vs " << rb->pa[0][0] << " n " << (*a)[i].channels[0].n << " " << (*p)[i].channels[0].n;
+                      << rb->frames() << " started " << (*a)[i].started_ns << " vs "
+                      << (*p)[i].started_ns << " first " << ra->pa[0][0] << " vs " << rb->pa[0][0]
+                      << " n " << (*a)[i].channels[0].n << " " << (*p)[i].channels[0].n;
       }
     }
   }

@@ -145,7 +145,8 @@ void ProbeInTunnel::Sample(Nanoseconds t, std::span<double> out) {
       slot = supply * (1.0 + 1e-4 * Noise(tick, 62));
       continue;
     }
-    const double measured = lagged_[k] + ch.zero_offset_pa + tunnel_.noise_pa * Noise(tick, static_cast<int>(k));
+    const double measured =
+        lagged_[k] + ch.zero_offset_pa + tunnel_.noise_pa * Noise(tick, static_cast<int>(k));
     slot = ch.conversion.FromPascal(measured, supply);
   }
   if (!started_ || t > last_) last_ = t;

@@ -5,19 +5,21 @@
 #pragma once
 
 #include <atomic>
-#include <functional>
-#include <utility>
-#include <vector>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <stop_token>
+#include <utility>
+#include <vector>
 
 namespace probecal {
 
 using Nanoseconds = std::chrono::nanoseconds;
 
-inline constexpr double ToSeconds(Nanoseconds t) { return std::chrono::duration<double>(t).count(); }
+inline constexpr double ToSeconds(Nanoseconds t) {
+  return std::chrono::duration<double>(t).count();
+}
 inline Nanoseconds FromSeconds(double s) {
   return std::chrono::duration_cast<Nanoseconds>(std::chrono::duration<double>(s));
 }
