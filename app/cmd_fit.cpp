@@ -83,6 +83,13 @@ int RunFit(const QStringList& arguments) {
   parser.addOption({QStringLiteral("sweep"),
                     QStringLiteral("With --probe: use this sweep (repeat; default: all complete)."),
                     QStringLiteral("ID")});
+  parser.addOption({QStringLiteral("uncertainty-draws"),
+                    QStringLiteral("With --probe: Monte Carlo draws of the calibration's "
+                                   "uncertainty map (40; 0: none)."),
+                    QStringLiteral("N"), QStringLiteral("40")});
+  parser.addOption({QStringLiteral("transducer-sigma-pa"),
+                    QStringLiteral("With --probe: transducer accuracy, 1 sigma (0.5 Pa)."),
+                    QStringLiteral("PA"), QStringLiteral("0.5")});
   AddDbOption(parser);
   AddFitOptions(parser);
   int code = 0;

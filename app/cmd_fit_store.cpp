@@ -6,6 +6,7 @@
 #include "cli_support.hpp"
 #include "fit_options.hpp"
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/calibration_uncertainty.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/calibration/sweep_fit_data.hpp"
 #include "probecal/core/file_io.hpp"
@@ -50,21 +51,25 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
   description.notes = probe->notes;
   // One speed per nominal Mach (0.005 wide): repeated sweeps at one speed are pooled.
   std::map<long, calibration::SpeedData> by_mach;
+  std::map<long, std::vector<calibration::PointScatter>> scatter_by_mach;
   std::vector<std::int64_t> sweep_ids;
   std::vector<std::string> sources;
   for (const auto& s : chosen) {
     auto points = store->LoadPoints(s.id);
     if (!points) return Fail("fit", points.error(), kExitFailure);
     int skipped = 0;
+    std::vector<calibration::PointScatter> scatter;
     calibration::SpeedData d = calibration::SpeedDataFromSweep(
         *points, description.ports, "sweep " + std::to_string(s.id) + " (" + s.source + ")",
-        &skipped);
+        &skipped, &scatter);
     if (skipped > 0) {
       std::fprintf(stderr,
                    "probecal fit: sweep %lld: %d points without complete pressures skipped\n",
                    static_cast<long long>(s.id), skipped);
     }
     const long key = std::lround(d.mach_nominal / 0.005);
+    auto& sc = scatter_by_mach[key];
+    sc.insert(sc.end(), scatter.begin(), scatter.end());
     auto [it, fresh] = by_mach.try_emplace(key, d);
     if (!fresh) {
       auto append = [](calibration::CalibrationPoints& to,
@@ -86,11 +91,30 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
     sources.push_back(store->path().string() + "#sweep=" + std::to_string(s.id));
   }
   std::vector<calibration::SpeedData> speeds;
-  for (auto& [key, d] : by_mach) speeds.push_back(std::move(d));
+  std::vector<std::vector<calibration::PointScatter>> scatter;
+  for (auto& [key, d] : by_mach) {
+    speeds.push_back(std::move(d));
+    scatter.push_back(std::move(scatter_by_mach[key]));
+  }
   auto fit = calibration::FitProbeCalibration(
       description, speeds, options, StderrProgress(parser.isSet(QStringLiteral("progress"))));
   if (!fit) return Fail("fit", fit.error());
-  const auto doc = calibration::MakeDocument(*fit, MakeProvenance({}, arguments));
+  auto doc = calibration::MakeDocument(*fit, MakeProvenance({}, arguments));
+  bool draws_ok = false, sigma_ok = false;
+  calibration::UncertaintyOptions uo;
+  uo.draws = parser.value(QStringLiteral("uncertainty-draws")).toInt(&draws_ok);
+  uo.transducer_sigma_pa = parser.value(QStringLiteral("transducer-sigma-pa")).toDouble(&sigma_ok);
+  if (!draws_ok || !sigma_ok) {
+    return FailUsage("fit",
+                     QStringLiteral("--uncertainty-draws and --transducer-sigma-pa need numbers"));
+  }
+  if (uo.draws > 0 && fit->gate.passed) {
+    auto u = calibration::PropagateCalibrationUncertainty(
+        description, speeds, scatter, options, uo,
+        StderrProgress(parser.isSet(QStringLiteral("progress"))));
+    if (!u) return Fail("fit", u.error());
+    doc.uncertainty = std::move(*u);
+  }
   int version = 0;
   if (fit->gate.passed) {
     auto stored = store->AddCalibration(probe->id, doc, sweep_ids);
@@ -108,6 +132,15 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
     std::fputs(summary.c_str(), stdout);
   } else {
     PrintFitReport(*fit, options.validation_max_cone_deg, parser.isSet(QStringLiteral("bins")));
+  }
+  if (doc.uncertainty) {
+    const auto& u = *doc.uncertainty;
+    std::fprintf(parser.isSet(QStringLiteral("json")) ? stderr : stdout,
+                 "uncertainty of the calibration (%d draws, transducers %.2f Pa): median / max "
+                 "sigma alpha %.4f / %.4f deg, beta %.4f / %.4f deg, |U| %.3f / %.3f %%\n",
+                 u.draws, u.transducer_sigma_pa, u.median_sigma_alpha_deg, u.max_sigma_alpha_deg,
+                 u.median_sigma_beta_deg, u.max_sigma_beta_deg, 100 * u.median_sigma_speed_rel,
+                 100 * u.max_sigma_speed_rel);
   }
   if (version > 0) {
     std::fprintf(parser.isSet(QStringLiteral("json")) ? stderr : stdout,

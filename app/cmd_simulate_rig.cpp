@@ -140,6 +140,9 @@ int RunSimulateRig(const QStringList& arguments) {
       return Fail("simulate-rig", ok.error(), kExitFailure);
     }
   }
+  // Before "ready": a supervisor may send SIGTERM as soon as it reads that line.
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   std::printf("SIMULATED rig '%s' (probe: %s)\n", config.name.c_str(),
               options.probe ? options.probe->name().c_str() : "potential-flow hemisphere");
   std::printf("controller %s: %s\n", std::string(ToString(config.traverse.controller)).c_str(),
@@ -152,8 +155,6 @@ int RunSimulateRig(const QStringList& arguments) {
   std::printf("ready\n");
   std::fflush(stdout);
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
   const auto start = std::chrono::steady_clock::now();
   bool console = true;  // stdin: the fault console, until it closes
   std::string pending;

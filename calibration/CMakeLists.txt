@@ -4,6 +4,7 @@
 # probe library, and the export formats of the flight pipeline.
 add_library(probecal_calibration
   src/calibration_points.cpp
+  src/calibration_uncertainty.cpp
   src/fit.cpp
   src/calibration_file_read.cpp
   src/calibration_file_write.cpp

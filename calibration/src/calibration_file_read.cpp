@@ -3,9 +3,9 @@
 #include <memory>
 
 #include "calibration_file_format.hpp"
-#include "probecal/core/json_reader.hpp"
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/core/file_io.hpp"
+#include "probecal/core/json_reader.hpp"
 #include "report_json.hpp"
 
 namespace probecal::calibration {
@@ -301,6 +301,46 @@ Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::st
     for (const json& w : doc["warnings"]) {
       if (w.is_string()) d.warnings.push_back(w.get<std::string>());
     }
+  }
+  if (doc.contains("uncertainty") && doc["uncertainty"].is_object()) {
+    const json& uj = doc["uncertainty"];
+    UncertaintyMap u;
+    auto draws = rd.Integer(uj, "uncertainty", "draws");
+    auto sigma = rd.Number(uj, "uncertainty", "transducer_sigma_pa");
+    if (!draws) return std::unexpected(draws.error());
+    if (!sigma) return std::unexpected(sigma.error());
+    u.draws = *draws;
+    u.transducer_sigma_pa = *sigma;
+    if (uj.contains("seed") && uj["seed"].is_number_unsigned())
+      u.seed = uj["seed"].get<std::uint64_t>();
+    auto points = rd.Member(uj, "uncertainty", "points");
+    if (!points) return std::unexpected(points.error());
+    for (std::size_t i = 0; i < (*points)->size(); ++i) {
+      const json& row = (**points)[i];
+      const std::string path = "uncertainty.points[" + std::to_string(i) + "]";
+      if (!row.is_array() || row.size() != 5) return rd.Fail(path, "expected 5 numbers");
+      std::array<double, 5> v{};
+      for (std::size_t col = 0; col < 5; ++col) {
+        if (!row[col].is_number()) return rd.Fail(path, "expected 5 numbers");
+        v[col] = row[col].get<double>();
+      }
+      u.points.push_back({v[0], v[1], v[2], v[3], v[4]});
+    }
+    auto stat = [&](const char* group, const char* key) -> Result<double> {
+      auto g = rd.Member(uj, "uncertainty", group);
+      if (!g) return std::unexpected(g.error());
+      return rd.Number(**g, std::string("uncertainty.") + group, key);
+    };
+    double* slots[] = {&u.median_sigma_alpha_deg, &u.median_sigma_beta_deg,
+                       &u.median_sigma_speed_rel, &u.max_sigma_alpha_deg,
+                       &u.max_sigma_beta_deg,     &u.max_sigma_speed_rel};
+    const char* keys[] = {"sigma_alpha_deg", "sigma_beta_deg", "sigma_speed_rel"};
+    for (int k = 0; k < 6; ++k) {
+      auto v = stat(k < 3 ? "median" : "max", keys[k % 3]);
+      if (!v) return std::unexpected(v.error());
+      *slots[k] = *v;
+    }
+    d.uncertainty = std::move(u);
   }
   return d;
 }

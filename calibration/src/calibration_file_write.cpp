@@ -107,6 +107,33 @@ CalibrationDocument MakeDocument(const FitResult& fit, Provenance provenance) {
   return d;
 }
 
+namespace {
+
+json UncertaintyToJson(const UncertaintyMap& u) {
+  json points = json::array();
+  for (const auto& p : u.points) {
+    points.push_back(
+        {p.alpha_deg, p.beta_deg, p.sigma_alpha_deg, p.sigma_beta_deg, p.sigma_speed_rel});
+  }
+  return {{"method", "monte-carlo"},
+          {"draws", u.draws},
+          {"seed", u.seed},
+          {"transducer_sigma_pa", u.transducer_sigma_pa},
+          {"columns",
+           {"alpha_deg", "beta_deg", "sigma_alpha_deg", "sigma_beta_deg", "sigma_speed_rel"}},
+          {"points", points},
+          {"median",
+           {{"sigma_alpha_deg", u.median_sigma_alpha_deg},
+            {"sigma_beta_deg", u.median_sigma_beta_deg},
+            {"sigma_speed_rel", u.median_sigma_speed_rel}}},
+          {"max",
+           {{"sigma_alpha_deg", u.max_sigma_alpha_deg},
+            {"sigma_beta_deg", u.max_sigma_beta_deg},
+            {"sigma_speed_rel", u.max_sigma_speed_rel}}}};
+}
+
+}  // namespace
+
 std::string WriteCalibrationJson(const CalibrationDocument& d) {
   const ProbeCalibration& c = d.calibration;
   json speeds = json::array();
@@ -135,6 +162,7 @@ std::string WriteCalibrationJson(const CalibrationDocument& d) {
         {"created_utc", d.provenance.created_utc},
         {"command", d.provenance.command},
         {"sources", sources}}}};
+  if (d.uncertainty) doc["uncertainty"] = UncertaintyToJson(*d.uncertainty);
   return doc.dump(1) + "\n";
 }
 

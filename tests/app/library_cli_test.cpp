@@ -84,6 +84,9 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
                   .code,
               0);
     EXPECT_EQ(probecal::ReadFileBytes(out).value(), reference) << format;
+    // The uncertainty map of the fit travels with the calibration.
+    const auto doc = nlohmann::json::parse(probecal::ReadFileBytes(back).value());
+    EXPECT_EQ(doc.at("uncertainty").at("points").size(), 95U + 95U) << format;
   }
 }
 

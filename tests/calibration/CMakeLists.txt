@@ -1,6 +1,7 @@
 probecal_add_gtest(probecal_calibration_tests
   SOURCES
     calibration_file_test.cpp
+    calibration_uncertainty_test.cpp
     fit_test.cpp
     pcf_reader_test.cpp
     pressure_table_test.cpp

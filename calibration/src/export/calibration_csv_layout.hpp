@@ -60,6 +60,10 @@ inline constexpr std::array<std::string_view, 13> kValidationBins = {
     "n",     "invalid", "rmse",         "max",          "p95",         "bias"};
 inline constexpr std::array<std::string_view, 2> kWarnings = {"warning", "text"};
 inline constexpr std::array<std::string_view, 4> kSources = {"source", "path", "sha256", "bytes"};
+// Optional, after [sources]: the Monte Carlo uncertainty map (calibration_uncertainty.hpp).
+inline constexpr std::array<std::string_view, 2> kUncertaintySettings = {"key", "value"};
+inline constexpr std::array<std::string_view, 6> kUncertainty = {
+    "point", "alpha_deg", "beta_deg", "sigma_alpha_deg", "sigma_beta_deg", "sigma_speed_rel"};
 
 // Metadata keys, in the order written; the reader wants each exactly once, in any order.
 inline constexpr std::array<std::string_view, 26> kMetadataKeys = {"probe.serial",

@@ -1,6 +1,7 @@
 // Reading the calibration CSV: the format line, every section in its fixed order, each row
 // checked against the layout (indices, names, exponents, counts); errors name file and line.
 // The validation tables are read in calibration_csv_read_reports.cpp.
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -262,6 +263,41 @@ Result<CalibrationDocument> ParseCalibrationCsv(std::string_view bytes, std::str
   PROBECAL_EXPORT_GET(points, rd.Section("local_points", L::kLocalPoints));
   csv_read::ReportTables reports;
   PROBECAL_EXPORT_TRY(csv_read::ReadReportSections(rd, reports));
+  std::optional<UncertaintyMap> uncertainty;
+  if (const csv::Record* next = rd.Peek();
+      next != nullptr && next->fields.size() == 1 && next->fields[0] == "[uncertainty_settings]") {
+    PROBECAL_EXPORT_GET(settings_table,
+                        rd.Section("uncertainty_settings", L::kUncertaintySettings));
+    PROBECAL_EXPORT_GET(rows, rd.Section("uncertainty", L::kUncertainty));
+    UncertaintyMap u;
+    for (const csv::Row& r : settings_table->rows) {
+      const std::string& key = r.Text(0);
+      if (key == "method") {
+        if (r.Text(1) != "monte-carlo") return r.FailColumn(1, "expected monte-carlo");
+      } else if (key == "draws") {
+        PROBECAL_EXPORT_GET(v, r.Integer(1, 1, 1'000'000));
+        u.draws = static_cast<int>(*v);
+      } else if (key == "seed") {
+        PROBECAL_EXPORT_GET(v, r.Integer(1, 0, std::numeric_limits<std::int64_t>::max()));
+        u.seed = static_cast<std::uint64_t>(*v);
+      } else if (key == "transducer_sigma_pa") {
+        PROBECAL_EXPORT_GET(v, r.Number(1));
+        u.transducer_sigma_pa = *v;
+      } else {
+        return r.FailColumn(0, "unknown key");
+      }
+    }
+    for (const csv::Row& r : rows->rows) {
+      double v[5];
+      for (std::size_t c = 0; c < 5; ++c) {
+        PROBECAL_EXPORT_GET(x, r.Number(c + 1));
+        v[c] = *x;
+      }
+      u.points.push_back({v[0], v[1], v[2], v[3], v[4]});
+    }
+    SummariseUncertainty(u);
+    uncertainty = std::move(u);
+  }
   PROBECAL_EXPORT_TRY(rd.End());
 
   PROBECAL_EXPORT_GET(meta, ReadMetadata(src, *meta_table));
@@ -294,6 +330,7 @@ Result<CalibrationDocument> ParseCalibrationCsv(std::string_view bytes, std::str
   d.provenance.software = (*meta)["provenance.software"].Text(1);
   d.provenance.created_utc = (*meta)["provenance.created_utc"].Text(1);
   d.provenance.command = (*meta)["provenance.command"].Text(1);
+  d.uncertainty = std::move(uncertainty);
   return d;
 }
 

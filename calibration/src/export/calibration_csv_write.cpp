@@ -211,6 +211,20 @@ std::string WriteCalibrationCsv(const CalibrationDocument& d) {
     const SourceFile& f = d.provenance.sources[k];
     w.Row({Int(static_cast<std::int64_t>(k + 1)), f.path, f.sha256, std::to_string(f.bytes)});
   }
+  if (d.uncertainty) {
+    const UncertaintyMap& u = *d.uncertainty;
+    w.Section("uncertainty_settings", L::kUncertaintySettings);
+    w.Row({"method", "monte-carlo"});
+    w.Row({"draws", Int(u.draws)});
+    w.Row({"seed", std::to_string(u.seed)});
+    w.Row({"transducer_sigma_pa", Num(u.transducer_sigma_pa)});
+    w.Section("uncertainty", L::kUncertainty);
+    for (std::size_t k = 0; k < u.points.size(); ++k) {
+      const UncertaintyPoint& p = u.points[k];
+      w.Row({Int(static_cast<std::int64_t>(k + 1)), Num(p.alpha_deg), Num(p.beta_deg),
+             Num(p.sigma_alpha_deg), Num(p.sigma_beta_deg), Num(p.sigma_speed_rel)});
+    }
+  }
   w.Line("");
   w.Line("[end]");
   return w.Take();

@@ -125,6 +125,34 @@ Status ReadReports(const mat::Reader& rd, matvar_t* top, const std::string& tp,
     PROBECAL_EXPORT_GET(bytes, rd.Integer(*sources, pp + ".sources", "bytes", 0, kMaxCount, k));
     d.provenance.sources.push_back({*path, *sha, static_cast<std::uint64_t>(*bytes)});
   }
+  // Optional (files written before it existed have no field).
+  if (Mat_VarGetStructFieldByName(top, "uncertainty", 0) != nullptr) {
+    const std::string up = tp + ".uncertainty";
+    PROBECAL_EXPORT_GET(uv, rd.Member(top, tp, "uncertainty"));
+    if (!mat::Reader::IsEmpty(*uv)) {
+      UncertaintyMap u;
+      PROBECAL_EXPORT_GET(draws, rd.Integer(*uv, up, "draws", 1, kMaxCount));
+      PROBECAL_EXPORT_GET(seed, rd.Number(*uv, up, "seed"));
+      PROBECAL_EXPORT_GET(sigma, rd.Number(*uv, up, "transducer_sigma_pa"));
+      PROBECAL_EXPORT_GET(points, rd.Doubles(*uv, up, "points", -1, 5));
+      PROBECAL_EXPORT_GET(median, rd.Doubles(*uv, up, "median", 1, 3));
+      PROBECAL_EXPORT_GET(max, rd.Doubles(*uv, up, "max", 1, 3));
+      u.draws = static_cast<int>(*draws);
+      u.seed = static_cast<std::uint64_t>(*seed);
+      u.transducer_sigma_pa = *sigma;
+      for (std::size_t i = 0; i < points->rows; ++i) {
+        const auto& m = *points;
+        u.points.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3), m(i, 4)});
+      }
+      u.median_sigma_alpha_deg = (*median)(0, 0);
+      u.median_sigma_beta_deg = (*median)(0, 1);
+      u.median_sigma_speed_rel = (*median)(0, 2);
+      u.max_sigma_alpha_deg = (*max)(0, 0);
+      u.max_sigma_beta_deg = (*max)(0, 1);
+      u.max_sigma_speed_rel = (*max)(0, 2);
+      d.uncertainty = std::move(u);
+    }
+  }
   return {};
 }
 

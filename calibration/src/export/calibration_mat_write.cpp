@@ -169,6 +169,30 @@ Var ProvenanceVar(Builder& b, const Provenance& p) {
                    {"sources", b.StructArray(L::kSourceFields, std::move(sources))}});
 }
 
+// The Monte Carlo uncertainty map: points is N x 5 (alpha, beta, sigma alpha, sigma beta in deg,
+// sigma |U| relative), median and max are 1 x 3 of the three sigmas.
+Var UncertaintyVar(Builder& b, const UncertaintyMap& u) {
+  std::vector<double> points(u.points.size() * 5);
+  const std::size_t n = u.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = u.points[i];
+    const double row[5] = {p.alpha_deg, p.beta_deg, p.sigma_alpha_deg, p.sigma_beta_deg,
+                           p.sigma_speed_rel};
+    for (std::size_t c = 0; c < 5; ++c) points[i + c * n] = row[c];
+  }
+  const std::vector<double> median = {u.median_sigma_alpha_deg, u.median_sigma_beta_deg,
+                                      u.median_sigma_speed_rel};
+  const std::vector<double> max = {u.max_sigma_alpha_deg, u.max_sigma_beta_deg,
+                                   u.max_sigma_speed_rel};
+  return b.Struct({{"method", b.Text("monte-carlo", "uncertainty.method")},
+                   {"draws", b.Number(u.draws)},
+                   {"seed", b.Number(static_cast<double>(u.seed))},
+                   {"transducer_sigma_pa", b.Number(u.transducer_sigma_pa)},
+                   {"points", b.Matrix(points.data(), n, 5)},
+                   {"median", b.Row(median)},
+                   {"max", b.Row(max)}});
+}
+
 Var DocumentVar(Builder& b, const CalibrationDocument& d) {
   const ProbeCalibration& c = d.calibration;
   std::vector<Var> outputs, speeds, warnings;
@@ -193,7 +217,8 @@ Var DocumentVar(Builder& b, const CalibrationDocument& d) {
                    {"validation", d.validation ? ValidationVar(b, *d.validation) : b.Empty()},
                    {"speed_reports", ReportsVar(b, d.speed_reports)},
                    {"warnings", b.Cell(std::move(warnings))},
-                   {"provenance", ProvenanceVar(b, d.provenance)}},
+                   {"provenance", ProvenanceVar(b, d.provenance)},
+                   {"uncertainty", d.uncertainty ? UncertaintyVar(b, *d.uncertainty) : b.Empty()}},
                   kMatVariable.data());
 }
 

@@ -59,7 +59,8 @@ void Add(CalibrationPoints& c, const SweepPoint& p, const PortMap& m) {
 }  // namespace
 
 SpeedData SpeedDataFromSweep(const std::vector<SweepPoint>& points, const PortMap& ports,
-                             std::string source, int* skipped) {
+                             std::string source, int* skipped,
+                             std::vector<std::array<double, 6>>* fit_scatter) {
   SpeedData d;
   d.source = std::move(source);
   int bad = 0;
@@ -72,6 +73,16 @@ SpeedData SpeedDataFromSweep(const std::vector<SweepPoint>& points, const PortMa
       continue;
     }
     Add(p.kind == PointKind::kValidation ? d.validation : d.fit, p, ports);
+    if (fit_scatter != nullptr && p.kind != PointKind::kValidation) {
+      auto sem = [&](int role) {
+        const double s = p.channels[static_cast<std::size_t>(role)].sem;
+        return std::isfinite(s) ? s : 0.0;
+      };
+      const int total = Ch(p, ChannelRole::kTotal).n > 0 ? static_cast<int>(ChannelRole::kTotal)
+                                                         : static_cast<int>(ChannelRole::kDynamic);
+      fit_scatter->push_back({sem(ports.centre - 1), sem(ports.right - 1), sem(ports.left - 1),
+                              sem(ports.down - 1), sem(ports.up - 1), sem(total)});
+    }
     if (std::isfinite(p.tunnel.mach)) {
       mach_sum += p.tunnel.mach;
       ++mach_n;

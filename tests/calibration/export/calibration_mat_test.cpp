@@ -125,7 +125,8 @@ TEST(MatFields, HoldTheDocumentedFields) {
                             "validation",
                             "speed_reports",
                             "warnings",
-                            "provenance"};
+                            "provenance",
+                            "uncertainty"};
   ASSERT_EQ(Mat_VarGetNumberOfFields(top), std::size(expected));
   for (std::size_t k = 0; k < std::size(expected); ++k) {
     EXPECT_STREQ(Mat_VarGetStructFieldnames(top)[k], expected[k]);

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "probecal/calibration/calibration_uncertainty.hpp"
 #include "probecal/calibration/fit.hpp"
 #include "probecal/core/error.hpp"
 #include "probecal/core/probe_calibration.hpp"
@@ -38,6 +39,9 @@ struct CalibrationDocument {
   std::vector<SpeedFitReport> speed_reports;
   std::vector<std::string> warnings;
   Provenance provenance;
+  // Monte Carlo uncertainty of the fit over the angle plane (calibration_uncertainty.hpp), when
+  // it was computed. Optional member "uncertainty" of the JSON file.
+  std::optional<UncertaintyMap> uncertainty;
 };
 
 CalibrationDocument MakeDocument(const FitResult& fit, Provenance provenance);

@@ -3,6 +3,7 @@
 // the drift of the reference re-visits over a sweep (Cp_yaw, Cp_pitch and q against the first).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,11 @@ namespace probecal::calibration {
 
 // Hole pressures by the probe's port map (hole n is channel role Pn). Points whose holes or q
 // were not measured are skipped and counted in `skipped`.
+// `fit_scatter`, when given, receives the standard errors of each fit point's pressures (for
+// PropagateCalibrationUncertainty), in the order of the fit points.
 SpeedData SpeedDataFromSweep(const std::vector<SweepPoint>& points, const PortMap& ports,
-                             std::string source, int* skipped = nullptr);
+                             std::string source, int* skipped = nullptr,
+                             std::vector<std::array<double, 6>>* fit_scatter = nullptr);
 
 struct ReferenceDrift {
   int visits = 0;
