@@ -1,12 +1,11 @@
 #include "cli_support.hpp"
 
-#include <QCryptographicHash>
 #include <QDateTime>
-#include <QFile>
 
 #include <unistd.h>
 #include <cstdio>
 
+#include "probecal/calibration/pcf_import.hpp"
 #include "probecal/core/delimited_text.hpp"
 
 namespace probecal::app {
@@ -77,16 +76,8 @@ ProgressCallback StderrProgress(bool force) {
 }
 
 calibration::SourceFile DescribeSource(const std::string& path) {
-  calibration::SourceFile f;
-  f.path = path;
-  QFile file(QString::fromStdString(path));
-  if (file.open(QIODevice::ReadOnly)) {
-    QCryptographicHash hash(QCryptographicHash::Sha256);
-    hash.addData(&file);
-    f.sha256 = hash.result().toHex().toStdString();
-    f.bytes = static_cast<std::uint64_t>(file.size());
-  }
-  return f;
+  auto described = calibration::DescribeSourceFile(path);
+  return described ? *described : calibration::SourceFile{path, {}, 0};
 }
 
 calibration::Provenance MakeProvenance(const std::vector<std::string>& sources,

@@ -220,23 +220,10 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
 
 Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::string_view source) {
   const Reader rd{std::string(source)};
-  json doc;
-  try {
-    doc = json::parse(bytes);
-  } catch (const json::parse_error& e) {
-    return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
-                                 std::string(source), 0, static_cast<std::int64_t>(e.byte)});
-  }
-  if (!doc.is_object() || rd.OptionalString(doc, "schema") != kCalibrationSchema) {
-    return rd.Fail("schema", "not a probecal calibration file (schema != probecal.calibration)");
-  }
-  auto version = rd.Integer(doc, "", "schema_version");
-  if (!version) return std::unexpected(version.error());
-  if (*version != kCalibrationSchemaVersion) {
-    return rd.Fail("schema_version", "version " + std::to_string(*version) +
-                                         " is not supported (this build reads version " +
-                                         std::to_string(kCalibrationSchemaVersion) + ")");
-  }
+  auto parsed =
+      rd.ParseDocument(bytes, kCalibrationSchema, kCalibrationSchemaVersion, "calibration file");
+  if (!parsed) return std::unexpected(parsed.error());
+  const json& doc = *parsed;
   CalibrationDocument d;
   ProbeCalibration& c = d.calibration;
   auto probe = rd.Member(doc, "", "probe");

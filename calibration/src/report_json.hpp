@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "probecal/core/json_reader.hpp"
 #include "probecal/calibration/fit.hpp"
+#include "probecal/core/json_reader.hpp"
 #include "probecal/core/validation.hpp"
 
 namespace probecal::calibration::report_json {

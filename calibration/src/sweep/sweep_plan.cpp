@@ -91,29 +91,6 @@ Result<SweepGrid> GridJson(const Reader& rd, const json& j, const std::string& p
   return g;
 }
 
-// Reads an optional number member into `slot`.
-Status Opt(const Reader& rd, const json& j, const std::string& path, const char* key,
-           double& slot) {
-  auto v = rd.OptionalNumber(j, path, key, slot);
-  if (!v) return std::unexpected(v.error());
-  slot = *v;
-  return {};
-}
-
-Status Opt(const Reader& rd, const json& j, const std::string& path, const char* key, int& slot) {
-  auto v = rd.OptionalInteger(j, path, key, slot);
-  if (!v) return std::unexpected(v.error());
-  slot = *v;
-  return {};
-}
-
-Status Opt(const Reader& rd, const json& j, const std::string& path, const char* key, bool& slot) {
-  auto v = rd.OptionalBoolean(j, path, key, slot);
-  if (!v) return std::unexpected(v.error());
-  slot = *v;
-  return {};
-}
-
 #define PROBECAL_TRY(expr)                                            \
   do {                                                                \
     if (auto ok_ = (expr); !ok_) return std::unexpected(ok_.error()); \
@@ -129,10 +106,10 @@ Status Policies(const Reader& rd, const json& doc, SweepPlan& p) {
     } else if (!mode.empty() && mode != "fixed") {
       return rd.Fail("settle.mode", "expected \"fixed\" or \"steady\"");
     }
-    PROBECAL_TRY(Opt(rd, s, "settle", "time_s", p.settle.time_s));
-    PROBECAL_TRY(Opt(rd, s, "settle", "window_s", p.settle.window_s));
-    PROBECAL_TRY(Opt(rd, s, "settle", "tolerance", p.settle.tolerance_fraction));
-    PROBECAL_TRY(Opt(rd, s, "settle", "max_s", p.settle.max_s));
+    PROBECAL_TRY(rd.Read(s, "settle", "time_s", p.settle.time_s));
+    PROBECAL_TRY(rd.Read(s, "settle", "window_s", p.settle.window_s));
+    PROBECAL_TRY(rd.Read(s, "settle", "tolerance", p.settle.tolerance_fraction));
+    PROBECAL_TRY(rd.Read(s, "settle", "max_s", p.settle.max_s));
   }
   if (doc.contains("dwell")) {
     const json& d = doc["dwell"];
@@ -144,11 +121,11 @@ Status Policies(const Reader& rd, const json& doc, SweepPlan& p) {
     } else if (!mode.empty() && mode != "fixed") {
       return rd.Fail("dwell.mode", "expected \"fixed\" or \"adaptive\"");
     }
-    PROBECAL_TRY(Opt(rd, d, "dwell", "time_s", p.dwell.time_s));
-    PROBECAL_TRY(Opt(rd, d, "dwell", "target_sem", p.dwell.target_sem));
-    PROBECAL_TRY(Opt(rd, d, "dwell", "min_s", p.dwell.min_s));
-    PROBECAL_TRY(Opt(rd, d, "dwell", "max_s", p.dwell.max_s));
-    PROBECAL_TRY(Opt(rd, d, "dwell", "chunk_s", p.dwell.chunk_s));
+    PROBECAL_TRY(rd.Read(d, "dwell", "time_s", p.dwell.time_s));
+    PROBECAL_TRY(rd.Read(d, "dwell", "target_sem", p.dwell.target_sem));
+    PROBECAL_TRY(rd.Read(d, "dwell", "min_s", p.dwell.min_s));
+    PROBECAL_TRY(rd.Read(d, "dwell", "max_s", p.dwell.max_s));
+    PROBECAL_TRY(rd.Read(d, "dwell", "chunk_s", p.dwell.chunk_s));
   }
   if (doc.contains("tunnel")) {
     const json& t = doc["tunnel"];
@@ -159,18 +136,18 @@ Status Policies(const Reader& rd, const json& doc, SweepPlan& p) {
       if (!q) return std::unexpected(q.error());
       p.tunnel.target_q_pa = *q;
     }
-    PROBECAL_TRY(Opt(rd, t, "tunnel", "tolerance", p.tunnel.tolerance_fraction));
-    PROBECAL_TRY(Opt(rd, t, "tunnel", "window", p.tunnel.window));
-    PROBECAL_TRY(Opt(rd, t, "tunnel", "required", p.tunnel.required));
-    PROBECAL_TRY(Opt(rd, t, "tunnel", "reading_s", p.tunnel.reading_s));
-    PROBECAL_TRY(Opt(rd, t, "tunnel", "timeout_s", p.tunnel.timeout_s));
+    PROBECAL_TRY(rd.Read(t, "tunnel", "tolerance", p.tunnel.tolerance_fraction));
+    PROBECAL_TRY(rd.Read(t, "tunnel", "window", p.tunnel.window));
+    PROBECAL_TRY(rd.Read(t, "tunnel", "required", p.tunnel.required));
+    PROBECAL_TRY(rd.Read(t, "tunnel", "reading_s", p.tunnel.reading_s));
+    PROBECAL_TRY(rd.Read(t, "tunnel", "timeout_s", p.tunnel.timeout_s));
   }
   if (doc.contains("zero")) {
     const json& z = doc["zero"];
     PROBECAL_TRY(rd.OnlyKnown(z, "zero", {"before", "after", "time_s"}));
-    PROBECAL_TRY(Opt(rd, z, "zero", "before", p.zero.before));
-    PROBECAL_TRY(Opt(rd, z, "zero", "after", p.zero.after));
-    PROBECAL_TRY(Opt(rd, z, "zero", "time_s", p.zero.time_s));
+    PROBECAL_TRY(rd.Read(z, "zero", "before", p.zero.before));
+    PROBECAL_TRY(rd.Read(z, "zero", "after", p.zero.after));
+    PROBECAL_TRY(rd.Read(z, "zero", "time_s", p.zero.time_s));
   }
   return {};
 }
@@ -226,19 +203,9 @@ Status SweepPlan::Validate() const {
 
 Result<SweepPlan> ParseSweepPlan(std::string_view bytes, std::string_view source) {
   const Reader rd{std::string(source)};
-  json doc;
-  try {
-    doc = json::parse(bytes);
-  } catch (const json::parse_error& e) {
-    return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
-                                 std::string(source), 0, static_cast<std::int64_t>(e.byte)});
-  }
-  if (!doc.is_object() || rd.OptionalString(doc, "schema") != kSchema) {
-    return rd.Fail("schema", "not a probecal sweep plan (schema != probecal.sweep-plan)");
-  }
-  auto version = rd.Integer(doc, "", "schema_version");
-  if (!version) return std::unexpected(version.error());
-  if (*version != kVersion) return rd.Fail("schema_version", "unsupported version");
+  auto parsed = rd.ParseDocument(bytes, kSchema, kVersion, "sweep plan");
+  if (!parsed) return std::unexpected(parsed.error());
+  const json& doc = *parsed;
   PROBECAL_TRY(
       rd.OnlyKnown(doc, "",
                    {"schema", "schema_version", "name", "grid", "order", "outer", "settle", "dwell",
@@ -267,9 +234,9 @@ Result<SweepPlan> ParseSweepPlan(std::string_view bytes, std::string_view source
   } else if (!outer.empty() && outer != "yaw") {
     return rd.Fail("outer", "expected \"yaw\" or \"pitch\"");
   }
-  PROBECAL_TRY(Opt(rd, doc, "", "repeats", p.repeats));
-  PROBECAL_TRY(Opt(rd, doc, "", "reverse_pass", p.reverse_pass));
-  PROBECAL_TRY(Opt(rd, doc, "", "reference_every", p.reference_every));
+  PROBECAL_TRY(rd.Read(doc, "", "repeats", p.repeats));
+  PROBECAL_TRY(rd.Read(doc, "", "reverse_pass", p.reverse_pass));
+  PROBECAL_TRY(rd.Read(doc, "", "reference_every", p.reference_every));
   PROBECAL_TRY(Policies(rd, doc, p));
   if (auto ok = p.Validate(); !ok) {
     Error e = ok.error();

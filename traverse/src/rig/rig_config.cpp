@@ -12,15 +12,6 @@ using nlohmann::json;
 constexpr std::string_view kSchema = "probecal.rig";
 constexpr int kVersion = 1;
 
-// Reads optional numbers into `slot`, keeping the default when absent.
-Status Number(const Reader& rd, const json& j, const std::string& path, const char* key,
-              double& slot) {
-  auto v = rd.OptionalNumber(j, path, key, slot);
-  if (!v) return std::unexpected(v.error());
-  slot = *v;
-  return {};
-}
-
 Status Serial(const Reader& rd, const json& j, const std::string& path, SerialSettings& s) {
   auto baud = rd.OptionalInteger(j, path, "baud", s.baud);
   auto bits = rd.OptionalInteger(j, path, "data_bits", s.data_bits);
@@ -68,7 +59,7 @@ Result<AxisConfig> Axis(const Reader& rd, const json& j, const std::string& path
         std::pair{&a.timeout_margin_s, "timeout_margin_s"},
         std::pair{&a.poll_interval_s, "poll_interval_s"},
         std::pair{&a.home_travel_deg, "home_travel_deg"}}) {
-    if (auto ok = Number(rd, j, path, key, *slot); !ok) return std::unexpected(ok.error());
+    if (auto ok = rd.Read(j, path, key, *slot); !ok) return std::unexpected(ok.error());
   }
   const std::string dir = rd.OptionalString(j, "home_direction");
   if (dir == "positive")
@@ -101,7 +92,7 @@ Result<ChannelConversion> Conversion(const Reader& rd, const json& j, const std:
         std::pair{&c.p_min_pa, "p_min_pa"}, std::pair{&c.p_max_pa, "p_max_pa"},
         std::pair{&c.low_fraction, "low_fraction"}, std::pair{&c.high_fraction, "high_fraction"},
         std::pair{&c.nominal_supply, "nominal_supply_v"}}) {
-    if (auto ok = Number(rd, j, path, key, *slot); !ok) return std::unexpected(ok.error());
+    if (auto ok = rd.Read(j, path, key, *slot); !ok) return std::unexpected(ok.error());
   }
   if (auto ok = c.Validate(); !ok) return rd.Fail(path, ok.error().message);
   return c;
@@ -172,7 +163,7 @@ Result<TraverseSection> Traverse(const Reader& rd, const json& j) {
          {std::pair{&km.pitch_sign, "pitch_sign"}, std::pair{&km.yaw_sign, "yaw_sign"},
           std::pair{&km.pitch_zero_deg, "pitch_zero_deg"},
           std::pair{&km.yaw_zero_deg, "yaw_zero_deg"}}) {
-      if (auto ok = Number(rd, k, "traverse.kinematics", key, *slot); !ok) {
+      if (auto ok = rd.Read(k, "traverse.kinematics", key, *slot); !ok) {
         return std::unexpected(ok.error());
       }
     }
@@ -193,7 +184,7 @@ Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
   s.port = *port;
   s.serial.baud = 115200;
   if (auto ok = Serial(rd, j, "scanner", s.serial); !ok) return std::unexpected(ok.error());
-  if (auto ok = Number(rd, j, "scanner", "rate_hz", s.rate_hz); !ok)
+  if (auto ok = rd.Read(j, "scanner", "rate_hz", s.rate_hz); !ok)
     return std::unexpected(ok.error());
   auto block = rd.OptionalInteger(j, "scanner", "block_frames", static_cast<int>(s.block_frames));
   auto avg = rd.OptionalInteger(j, "scanner", "averaging", s.averaging);
@@ -275,19 +266,9 @@ Status RigConfig::Validate() const {
 
 Result<RigConfig> ParseRigConfig(std::string_view bytes, std::string_view source) {
   const Reader rd{std::string(source)};
-  json doc;
-  try {
-    doc = json::parse(bytes);
-  } catch (const json::parse_error& e) {
-    return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
-                                 std::string(source), 0, static_cast<std::int64_t>(e.byte)});
-  }
-  if (!doc.is_object() || rd.OptionalString(doc, "schema") != kSchema) {
-    return rd.Fail("schema", "not a probecal rig configuration (schema != probecal.rig)");
-  }
-  auto version = rd.Integer(doc, "", "schema_version");
-  if (!version) return std::unexpected(version.error());
-  if (*version != kVersion) return rd.Fail("schema_version", "unsupported version");
+  auto parsed = rd.ParseDocument(bytes, kSchema, kVersion, "rig configuration");
+  if (!parsed) return std::unexpected(parsed.error());
+  const json& doc = *parsed;
   if (auto ok = rd.OnlyKnown(
           doc, "", {"schema", "schema_version", "name", "traverse", "scanner", "ambient"});
       !ok) {
@@ -311,7 +292,7 @@ Result<RigConfig> ParseRigConfig(std::string_view bytes, std::string_view source
          {std::pair{&c.ambient.pressure_pa, "pressure_pa"},
           std::pair{&c.ambient.temperature_k, "temperature_k"},
           std::pair{&c.ambient.relative_humidity_pct, "relative_humidity_pct"}}) {
-      if (auto ok = Number(rd, a, "ambient", key, *slot); !ok) return std::unexpected(ok.error());
+      if (auto ok = rd.Read(a, "ambient", key, *slot); !ok) return std::unexpected(ok.error());
     }
   }
   if (auto ok = c.Validate(); !ok) return rd.Fail("rig", ok.error().message);

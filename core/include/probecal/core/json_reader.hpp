@@ -6,8 +6,8 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -109,6 +109,51 @@ class Reader {
       out.push_back(v.get<double>());
     }
     return out;
+  }
+
+  // Optional members read into `slot`, which keeps its value (the default) when absent.
+  Status Read(const json& obj, const std::string& path, const char* key, double& slot) const {
+    auto v = OptionalNumber(obj, path, key, slot);
+    if (!v) return std::unexpected(v.error());
+    slot = *v;
+    return {};
+  }
+  Status Read(const json& obj, const std::string& path, const char* key, int& slot) const {
+    auto v = OptionalInteger(obj, path, key, slot);
+    if (!v) return std::unexpected(v.error());
+    slot = *v;
+    return {};
+  }
+  Status Read(const json& obj, const std::string& path, const char* key, bool& slot) const {
+    auto v = OptionalBoolean(obj, path, key, slot);
+    if (!v) return std::unexpected(v.error());
+    slot = *v;
+    return {};
+  }
+
+  // Parses a probecal document: valid JSON (errors give the byte offset), an object whose
+  // "schema" is `schema` (else "not a probecal <what>") and whose "schema_version" is `version`.
+  Result<json> ParseDocument(std::string_view bytes, std::string_view schema, int version,
+                             std::string_view what) const {
+    json doc;
+    try {
+      doc = json::parse(bytes);
+    } catch (const json::parse_error& e) {
+      return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
+                                   source_, 0, static_cast<std::int64_t>(e.byte)});
+    }
+    if (!doc.is_object() || OptionalString(doc, "schema") != schema) {
+      return Fail("schema", "not a probecal " + std::string(what) +
+                                " (schema != " + std::string(schema) + ")");
+    }
+    auto v = Integer(doc, "", "schema_version");
+    if (!v) return std::unexpected(v.error());
+    if (*v != version) {
+      return Fail("schema_version", "version " + std::to_string(*v) +
+                                        " is not supported (this build reads version " +
+                                        std::to_string(version) + ")");
+    }
+    return doc;
   }
 
   const std::string& source() const { return source_; }
