@@ -14,6 +14,7 @@ endif()
 
 option(PROBECAL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PROBECAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PROBECAL_BUILD_FUZZERS "Build the libFuzzer targets (clang; see docs/fuzzing.md)" OFF)
 set(PROBECAL_SANITIZERS "" CACHE STRING
     "Semicolon-separated sanitizers for every target, e.g. address;undefined")
 

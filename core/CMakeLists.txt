@@ -35,3 +35,16 @@ target_link_libraries(probecal_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 find_package(Ceres REQUIRED)
 target_link_libraries(probecal_core PRIVATE Ceres::ceres)
 probecal_target_defaults(probecal_core)
+
+# The flight side: log readers and writers, signal tools, the wind, file outputs, a synthetic
+# flight. Each area lists its own sources and private dependencies (FFTW, libnetcdf).
+find_package(PkgConfig REQUIRED)
+add_subdirectory(src/logs)         # format-neutral FlightLog: summary and merged CSV export
+add_subdirectory(src/dataflash)    # ArduPilot DataFlash .bin reader and writer
+add_subdirectory(src/ulog)         # PX4 ULog reader
+add_subdirectory(src/instruments)  # VN-300 binary packets, iMet-XQ, probe DAQ and sonic CSV
+add_subdirectory(src/signal)       # resampling, anti-aliased decimation, lags, spectra (FFTW)
+add_subdirectory(src/wind)         # rotations and the wind equation (paper 001 Eq. 12)
+add_subdirectory(src/output)       # CF-1.8 NetCDF (libnetcdf) and CSV wind files
+add_subdirectory(src/sim)          # the synthetic flight
+add_subdirectory(src/flight)       # flight configuration and the processing pipeline

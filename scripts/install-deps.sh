@@ -9,6 +9,7 @@ PACKAGES="
   qt6-base-dev libqt6sql6-sqlite libeigen3-dev libceres-dev libqcustomplot-dev
   libserialport-dev libsqlite3-dev nlohmann-json3-dev libfftw3-dev libnetcdf-dev libmatio-dev
   libnlopt-cxx-dev libgtest-dev libgmock-dev libbenchmark-dev xvfb clang
+  clang-19 libclang-rt-19-dev netcdf-bin
   fonts-dejavu-core
 "
 

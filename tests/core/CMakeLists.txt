@@ -16,3 +16,12 @@ probecal_add_gtest(probecal_core_tests
     units_test.cpp
     validation_test.cpp
   LIBS probecal::core probecal::test_support)
+add_subdirectory(logs)
+add_subdirectory(dataflash)
+add_subdirectory(ulog)
+add_subdirectory(instruments)
+add_subdirectory(signal)
+add_subdirectory(wind)
+add_subdirectory(output)
+add_subdirectory(sim)
+add_subdirectory(flight)

@@ -1,0 +1,1 @@
+# Tests of core/src/flight (probecal_add_gtest(probecal_flight_tests ...)).

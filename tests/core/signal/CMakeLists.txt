@@ -1,0 +1,1 @@
+# Tests of core/src/signal (probecal_add_gtest(probecal_signal_tests ...)).

@@ -1,0 +1,1 @@
+# Tests of core/src/ulog (probecal_add_gtest(probecal_ulog_tests ...)).

@@ -1,0 +1,1 @@
+# Tests of core/src/wind (probecal_add_gtest(probecal_wind_tests ...)).
