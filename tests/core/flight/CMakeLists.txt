@@ -1,1 +1,4 @@
-# Tests of core/src/flight (probecal_add_gtest(probecal_flight_tests ...)).
+probecal_add_gtest(probecal_flight_tests
+  SOURCES
+    flight_config_test.cpp
+  LIBS probecal::core probecal::test_support)

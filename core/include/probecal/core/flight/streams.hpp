@@ -19,9 +19,10 @@
 namespace probecal::flight {
 
 // The five-hole-probe DAQ: hole pressures against the transducers' common reference (Pa).
-// Hole names as in apply_calibration.hpp (centre = P1, right/left = yaw pair, down/up = pitch pair).
+// Hole names as in apply_calibration.hpp (centre = P1, right/left = yaw pair, down/up = pitch
+// pair).
 struct ProbeDaqSeries {
-  std::vector<double> time_s;  // DAQ clock, seconds
+  std::vector<double> time_s;                         // DAQ clock, seconds
   std::vector<double> centre, right, left, down, up;  // Pa
   std::vector<double> reference_pa;  // optional (empty): absolute pressure of the reference side
   [[nodiscard]] std::size_t size() const { return time_s.size(); }
@@ -29,8 +30,8 @@ struct ProbeDaqSeries {
 
 // An INS such as the VectorNav VN-300.
 struct InsSeries {
-  std::vector<double> time_s;       // INS clock (TimeStartup), seconds
-  std::vector<double> gps_time_s;   // optional (empty): seconds since 1980-01-06 (TimeGps)
+  std::vector<double> time_s;      // INS clock (TimeStartup), seconds
+  std::vector<double> gps_time_s;  // optional (empty): seconds since 1980-01-06 (TimeGps)
   std::vector<double> yaw_deg, pitch_deg, roll_deg;
   std::vector<double> p_rad_s, q_rad_s, r_rad_s;  // body angular rates
   std::vector<double> lat_deg, lon_deg, alt_m;    // WGS84, altitude above the ellipsoid
@@ -87,20 +88,20 @@ struct SonicSeries {
 struct WindSeries {
   std::vector<double> time_unix_s;
   std::vector<double> lat_deg, lon_deg, altitude_m;
-  std::vector<double> eastward, northward, upward;    // wind, m/s
-  std::vector<double> speed, from_direction_deg;      // horizontal speed; where it comes from
+  std::vector<double> eastward, northward, upward;  // wind, m/s
+  std::vector<double> speed, from_direction_deg;    // horizontal speed; where it comes from
   std::vector<double> air_temperature_k, relative_humidity_pct, air_pressure_pa;  // NaN if absent
-  std::vector<double> roll_deg, pitch_deg, yaw_deg;   // platform attitude (after corrections)
+  std::vector<double> roll_deg, pitch_deg, yaw_deg;  // platform attitude (after corrections)
   std::vector<double> airspeed_mps, alpha_deg, beta_deg;
-  std::vector<std::uint32_t> flags;                   // ApplyFlag bits of the probe solution
+  std::vector<std::uint32_t> flags;  // ApplyFlag bits of the probe solution
   [[nodiscard]] std::size_t size() const { return time_unix_s.size(); }
 };
 
 // What produced a WindSeries: written into the global attributes of the output files.
 struct WindProvenance {
   std::string probe_name;
-  std::string calibration_version;  // e.g. "3" or the file's calibration id
-  std::string calibration_source;   // file path or "database:PATH"
+  std::string calibration_version;               // e.g. "3" or the file's calibration id
+  std::string calibration_source;                // file path or "database:PATH"
   std::vector<std::string> corrections_applied;  // e.g. "time alignment", "bias correction"
   std::string software_version;
   std::string flight_id;

@@ -34,20 +34,21 @@ struct LogMessage {
 };
 
 struct LogDiagnostics {
-  std::size_t bytes = 0;             // size of the input
-  std::size_t skipped_bytes = 0;     // bytes skipped while resynchronising / in corrupt records
-  std::size_t resync_events = 0;     // how many times decoding lost and found the framing
-  std::size_t truncated_tail = 0;    // bytes of an incomplete last record
-  std::size_t dropouts = 0;          // ULog 'O' messages
-  double dropout_ms = 0.0;           // total duration the logger reported as lost
-  std::size_t unknown_records = 0;   // records of a type without a definition
+  std::size_t bytes = 0;            // size of the input
+  std::size_t skipped_bytes = 0;    // bytes skipped while resynchronising / in corrupt records
+  std::size_t resync_events = 0;    // how many times decoding lost and found the framing
+  std::size_t truncated_tail = 0;   // bytes of an incomplete last record
+  std::size_t dropouts = 0;         // ULog 'O' messages
+  double dropout_ms = 0.0;          // total duration the logger reported as lost
+  std::size_t unknown_records = 0;  // records of a type without a definition
 };
 
 struct FlightLog {
   std::string format;  // "dataflash" or "ulog"
-  std::vector<LogMessage> messages;  // DataFlash: one per (name, instance); ULog: per (topic, multi_id)
+  std::vector<LogMessage>
+      messages;  // DataFlash: one per (name, instance); ULog: per (topic, multi_id)
   std::map<std::string, double> parameters;
-  std::vector<std::string> text_messages;  // DataFlash MSG, ULog logging 'L'/'C'
+  std::vector<std::string> text_messages;   // DataFlash MSG, ULog logging 'L'/'C'
   std::map<std::string, std::string> info;  // ULog 'I' info, DataFlash VER/firmware strings
   LogDiagnostics diagnostics;
 

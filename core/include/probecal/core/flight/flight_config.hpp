@@ -1,0 +1,86 @@
+// The flight configuration (FLIGHT.json, schema "probecal.flight" v1): which files hold the
+// flight's sensor streams, which probe calibration applies, where the probe sits on the aircraft,
+// which stream keeps the reference time, and how the streams are aligned and resampled.
+// Paths in the file are relative to the file's folder; ParseFlightConfig resolves them.
+// docs/flight-config.md documents every member.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "probecal/core/error.hpp"
+
+namespace probecal::flight {
+
+// Where the probe calibration comes from: an exported calibration file, or the probe library
+// (probe name and version; version 0 = the latest; database empty = the default library).
+struct CalibrationSource {
+  std::filesystem::path file;
+  std::string probe;
+  int version = 0;
+  std::filesystem::path database;
+  [[nodiscard]] bool FromDatabase() const { return file.empty(); }
+};
+
+// Volts -> Pa for one transducer: p = pa_per_volt * (v - zero_offset_v).
+struct TransducerScale {
+  double pa_per_volt = 0.0;
+  double zero_offset_v = 0.0;
+};
+
+struct ProbeDaqStream {
+  std::filesystem::path file;
+  std::string units = "Pa";                                   // "Pa" or "V"
+  std::optional<std::array<TransducerScale, 5>> transducers;  // P1..P5, required for "V"
+};
+
+struct StreamFile {
+  std::filesystem::path file;  // empty: stream absent
+  std::string format;          // "vn300", "dataflash", "ulog", "imet-xq", "sonic"
+  [[nodiscard]] bool present() const { return !file.empty(); }
+};
+
+// How one stream's clock is tied to the reference clock.
+struct StreamAlignment {
+  enum class Method { kAuto, kCorrelate, kUtc, kFixed };
+  Method method = Method::kAuto;
+  double offset_s = 0.0;          // kFixed: stream clock + offset = reference clock
+  std::optional<double> guess_s;  // centre of the lag search (default: from UTC when known)
+};
+
+struct AlignmentOptions {
+  double max_lag_s = 60.0;       // search half-width around the guess
+  double min_correlation = 0.5;  // weaker peaks are errors
+  double max_ambiguity = 0.9;    // second peak / first peak above this is an error
+  StreamAlignment probe_daq, ins, ptu;
+};
+
+struct FlightConfig {
+  std::filesystem::path source;  // the configuration file itself
+  std::string flight_id;
+  std::string platform_name;
+  CalibrationSource calibration;
+  ProbeDaqStream probe_daq;
+  StreamFile ins, autopilot, ptu, sonic;
+  std::string time_reference = "autopilot";
+  std::array<double, 3> lever_arm_m{0.0, 0.0, 0.0};         // CG -> probe tip, body axes
+  std::array<double, 3> probe_mounting_deg{0.0, 0.0, 0.0};  // roll, pitch, yaw of probe axes
+  double output_rate_hz = 200.0;
+  AlignmentOptions alignment;
+  std::optional<std::array<double, 2>> time_window_s;  // reference-clock window to process
+  std::filesystem::path truth;                         // optional truth file of a synthetic flight
+
+  [[nodiscard]] Status Validate() const;
+};
+
+inline constexpr std::string_view kFlightConfigSchema = "probecal.flight";
+inline constexpr int kFlightConfigVersion = 1;
+
+// Parses a configuration; `source` names the file in errors and anchors relative paths.
+Result<FlightConfig> ParseFlightConfig(std::string_view bytes, const std::filesystem::path& source);
+Result<FlightConfig> ReadFlightConfig(const std::filesystem::path& path);
+
+}  // namespace probecal::flight
