@@ -19,3 +19,8 @@ target_link_libraries(probecal_sweep_dwell_bench PRIVATE probecal::calibration p
 target_compile_definitions(probecal_sweep_dwell_bench PRIVATE
   PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
 probecal_target_defaults(probecal_sweep_dwell_bench)
+
+# Flight-side signal tools and the wind equation (core only).
+add_executable(probecal_signal_bench signal_bench.cpp)
+target_link_libraries(probecal_signal_bench PRIVATE probecal::core benchmark::benchmark_main)
+probecal_target_defaults(probecal_signal_bench)
