@@ -24,3 +24,10 @@ probecal_target_defaults(probecal_sweep_dwell_bench)
 add_executable(probecal_signal_bench signal_bench.cpp)
 target_link_libraries(probecal_signal_bench PRIVATE probecal::core benchmark::benchmark_main)
 probecal_target_defaults(probecal_signal_bench)
+
+# DataFlash reader throughput on the real logs (core only).
+add_executable(probecal_dataflash_bench dataflash_bench.cpp)
+target_link_libraries(probecal_dataflash_bench PRIVATE probecal::core benchmark::benchmark_main)
+target_compile_definitions(probecal_dataflash_bench PRIVATE
+  PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
+probecal_target_defaults(probecal_dataflash_bench)
