@@ -31,3 +31,8 @@ target_link_libraries(probecal_dataflash_bench PRIVATE probecal::core benchmark:
 target_compile_definitions(probecal_dataflash_bench PRIVATE
   PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
 probecal_target_defaults(probecal_dataflash_bench)
+
+# Instrument file readers (probe DAQ CSV at 20 min x 1 kHz, sonic CSV, VN-300 stream).
+add_executable(probecal_instruments_bench instruments_bench.cpp)
+target_link_libraries(probecal_instruments_bench PRIVATE probecal::core benchmark::benchmark_main)
+probecal_target_defaults(probecal_instruments_bench)
