@@ -36,3 +36,10 @@ probecal_target_defaults(probecal_dataflash_bench)
 add_executable(probecal_instruments_bench instruments_bench.cpp)
 target_link_libraries(probecal_instruments_bench PRIVATE probecal::core benchmark::benchmark_main)
 probecal_target_defaults(probecal_instruments_bench)
+
+# Wind product files (NetCDF and CSV): write and read speed, file size.
+add_executable(probecal_output_bench
+  output_bench.cpp
+  ../core/output/wind_test_series.cpp)
+target_link_libraries(probecal_output_bench PRIVATE probecal::core benchmark::benchmark_main)
+probecal_target_defaults(probecal_output_bench)

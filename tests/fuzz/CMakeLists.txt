@@ -2,7 +2,7 @@
 # PROBECAL_BUILD_FUZZERS is ON; every probecal target then carries coverage instrumentation
 # (probecal_target_defaults) and the sanitizers from PROBECAL_SANITIZERS.
 # Each target: tests/fuzz/<name>_fuzz.cpp, seed corpus in tests/fuzz/corpus/<name>/.
-set(_probecal_fuzzers dataflash ulog vn300 imet probe_daq sonic flight_config)
+set(_probecal_fuzzers dataflash ulog vn300 imet probe_daq sonic flight_config wind_csv)
 foreach(_name IN LISTS _probecal_fuzzers)
   set(_source "${CMAKE_CURRENT_SOURCE_DIR}/${_name}_fuzz.cpp")
   if(EXISTS "${_source}")
