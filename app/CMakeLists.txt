@@ -7,8 +7,11 @@ add_executable(probecal
   cmd_export.cpp
   cmd_fit.cpp
   cmd_fit_store.cpp
+  cmd_flight.cpp
+  cmd_log.cpp
   cmd_probe.cpp
   cmd_rig.cpp
+  cmd_simulate_flight.cpp
   cmd_simulate_rig.cpp
   cmd_step_response.cpp
   cmd_survey.cpp

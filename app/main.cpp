@@ -27,6 +27,9 @@ constexpr const char* kUsage =
     "  export      export a library calibration: --probe NAME --format json|csv|mat -o FILE\n"
     "  compare     compare two calibration versions: --probe NAME A B\n"
     "  step-response  natural frequency, damping, delay of a pressure chain from a step test\n"
+    "  log         info FILE | export FILE --messages ATT,GPS -o OUT.csv (DataFlash, ULog)\n"
+    "  flight      process --config FLIGHT.json -o OUT.nc: aligned streams -> wind (NetCDF, CSV)\n"
+    "  simulate-flight  a synthetic flight with known wind, in the real file formats\n"
     "  version     print the version\n";
 
 }  // namespace
@@ -60,6 +63,9 @@ int main(int argc, char** argv) {
   if (command == QStringLiteral("export")) return RunExportCalibration(args);
   if (command == QStringLiteral("compare")) return RunCompare(args);
   if (command == QStringLiteral("step-response")) return RunStepResponse(args);
+  if (command == QStringLiteral("log")) return RunLog(args);
+  if (command == QStringLiteral("flight")) return RunFlight(args);
+  if (command == QStringLiteral("simulate-flight")) return RunSimulateFlight(args);
   std::fprintf(stderr, "probecal: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
   return kExitBadInput;
 }

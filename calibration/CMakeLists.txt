@@ -7,6 +7,7 @@ add_library(probecal_calibration
   src/calibration_uncertainty.cpp
   src/fit.cpp
   src/model_calibration.cpp
+  src/synthetic_flight_files.cpp
   src/calibration_file_read.cpp
   src/calibration_file_write.cpp
   src/pcf_reader.cpp

@@ -43,3 +43,15 @@ add_executable(probecal_output_bench
   ../core/output/wind_test_series.cpp)
 target_link_libraries(probecal_output_bench PRIVATE probecal::core benchmark::benchmark_main)
 probecal_target_defaults(probecal_output_bench)
+
+# The synthetic flight (20 minutes, 1 kHz DAQ, 200 Hz INS).
+add_executable(probecal_sim_bench sim_bench.cpp)
+target_link_libraries(probecal_sim_bench PRIVATE probecal::core benchmark::benchmark_main)
+probecal_target_defaults(probecal_sim_bench)
+
+# PX4 ULog reader parse speed (MB/s of input): core only.
+add_executable(probecal_ulog_bench ulog_bench.cpp)
+target_link_libraries(probecal_ulog_bench PRIVATE probecal::core benchmark::benchmark_main)
+target_compile_definitions(probecal_ulog_bench PRIVATE
+  PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
+probecal_target_defaults(probecal_ulog_bench)

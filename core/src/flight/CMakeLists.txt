@@ -1,4 +1,10 @@
 # The flight configuration and the processing pipeline (logs -> aligned streams -> wind).
 target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/flight_config.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flight_load.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flight_align.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flight_resample.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flight_wind.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/log_file.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/truth_check.cpp
 )

@@ -1,0 +1,219 @@
+// probecal flight process: FLIGHT.json -> aligned streams -> wind -> CF-1.8 NetCDF (+ CSV).
+// The calibration comes from the file the configuration names or from the probe library.
+// --json prints one object: the clock offsets found (stream, method, signals, seconds, peak
+// correlation), the stage timings, the readers' recoveries, and, for a synthetic flight with a
+// truth file, the wind and offset errors against the truth.
+#include <QCommandLineParser>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "probecal/calibration/calibration_file.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/flight/flight_process.hpp"
+#include "probecal/core/flight/truth_check.hpp"
+#include "probecal/core/output/wind_csv.hpp"
+#include "probecal/core/output/wind_netcdf.hpp"
+#include "store_support.hpp"
+
+namespace probecal::app {
+namespace {
+
+constexpr const char* kCommand = "flight process";
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+struct ResolvedCalibration {
+  calibration::CalibrationDocument document;
+  std::string probe_name, version, source;
+};
+
+Result<ResolvedCalibration> ResolveCalibration(const flight::FlightConfig& config,
+                                               const QCommandLineParser& parser) {
+  ResolvedCalibration r;
+  const flight::CalibrationSource& c = config.calibration;
+  if (!c.FromDatabase()) {
+    auto doc = calibration::ReadCalibrationFile(c.file);
+    if (!doc) return std::unexpected(doc.error());
+    r.document = std::move(*doc);
+    r.probe_name = r.document.calibration.probe.serial;
+    r.version = "file";
+    r.source = c.file.string();
+    return r;
+  }
+  auto store = c.database.empty() ? OpenStore(parser) : calibration::ProbeStore::Open(c.database);
+  if (!store) return std::unexpected(store.error());
+  auto probe = store->FindProbe(c.probe);
+  if (!probe) return std::unexpected(probe.error().At(config.source.string()));
+  std::optional<int> version;
+  if (c.version > 0) version = c.version;
+  auto record = store->GetCalibration(probe->id, version);
+  if (!record) return std::unexpected(record.error());
+  const std::string where =
+      store->path().string() + "#" + c.probe + "/v" + std::to_string(record->version);
+  auto doc = calibration::ParseCalibrationJson(record->document_json, where);
+  if (!doc) return std::unexpected(doc.error());
+  r.document = std::move(*doc);
+  r.probe_name = c.probe;
+  r.version = std::to_string(record->version);
+  r.source = "database:" + where;
+  return r;
+}
+
+nlohmann::json OffsetsJson(const flight::AlignedFlight& a) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const flight::ClockOffset& c : a.offsets) {
+    out.push_back({{"stream", c.stream},
+                   {"method", c.method},
+                   {"signals", c.signals},
+                   {"offset_s", Num(c.offset_s)},
+                   {"lag_s", Num(c.lag_s)},
+                   {"peak_correlation", Num(c.peak_correlation)},
+                   {"second_peak_correlation", Num(c.second_peak_correlation)},
+                   {"second_peak_lag_s", Num(c.second_peak_lag_s)}});
+  }
+  return out;
+}
+
+Result<nlohmann::json> TruthJson(const flight::FlightConfig& config,
+                                 const flight::FlightProduct& product) {
+  auto bytes = ReadFileBytes(config.truth);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto truth = sim::ReadTruthCsv(*bytes);
+  if (!truth) return std::unexpected(truth.error().At(config.truth.string()));
+  auto c = flight::CompareWithTruth(product.result.wind, product.aligned, *truth);
+  if (!c) return std::unexpected(c.error().At(config.truth.string()));
+  const auto comp = [](const flight::ComponentError& e) {
+    return nlohmann::json{{"rmse", Num(e.rmse)}, {"bias", Num(e.bias)}};
+  };
+  nlohmann::json offsets = nlohmann::json::array();
+  for (const auto& o : c->offsets) {
+    offsets.push_back({{"stream", o.stream},
+                       {"found_s", Num(o.found_s)},
+                       {"true_s", Num(o.true_s)},
+                       {"error_s", Num(o.error_s)}});
+  }
+  return nlohmann::json{{"samples", c->samples},       {"eastward", comp(c->east)},
+                        {"northward", comp(c->north)}, {"upward", comp(c->up)},
+                        {"speed", comp(c->speed)},     {"offsets", offsets}};
+}
+
+int RunProcess(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Process a flight: align the streams of FLIGHT.json, apply the probe calibration, compute "
+      "the wind (paper 001 Eq. 12) and write CF-1.8 NetCDF (and CSV)."));
+  parser.addOption({QStringLiteral("config"), QStringLiteral("Flight configuration."),
+                    QStringLiteral("FLIGHT.json")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("NetCDF output."),
+                    QStringLiteral("OUT.nc")});
+  parser.addOption(
+      {QStringLiteral("csv"), QStringLiteral("Also write CSV."), QStringLiteral("OUT.csv")});
+  parser.addOption({QStringLiteral("json"), QStringLiteral("Print a JSON report on stdout.")});
+  parser.addOption({QStringLiteral("progress"),
+                    QStringLiteral("Progress line on stderr even when it is not a terminal.")});
+  AddDbOption(parser);
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  const QString config_path = parser.value(QStringLiteral("config"));
+  const QString out_path = parser.value(QStringLiteral("output"));
+  if (config_path.isEmpty() || out_path.isEmpty()) {
+    return FailUsage(kCommand, QStringLiteral("--config and -o are required"));
+  }
+  auto config = flight::ReadFlightConfig(config_path.toStdString());
+  if (!config) return Fail(kCommand, config.error());
+  auto cal = ResolveCalibration(*config, parser);
+  if (!cal) return Fail(kCommand, cal.error());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto product = flight::ProcessFlight(*config, cal->document.calibration,
+                                       StderrProgress(parser.isSet(QStringLiteral("progress"))));
+  if (!product) return Fail(kCommand, product.error());
+
+  flight::WindProvenance prov;
+  prov.probe_name = cal->probe_name;
+  prov.calibration_version = cal->version;
+  prov.calibration_source = cal->source;
+  prov.corrections_applied = {"clock offsets (cross-correlation)", "anti-aliased resampling"};
+  prov.software_version = "probecal " PROBECAL_VERSION;
+  prov.flight_id = config->flight_id;
+  prov.platform_name = config->platform_name;
+  prov.history = arguments.join(QLatin1Char(' ')).toStdString();
+  output::NetcdfWriteOptions nc;
+  nc.altitude_datum = output::AltitudeDatum::kEllipsoid;  // the INS altitude
+  const flight::WindSeries& wind = product->result.wind;
+  std::string csv;
+  if (parser.isSet(QStringLiteral("csv"))) csv = output::WriteWindCsv(wind, prov);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (auto ok = output::WriteWindNetcdf(out_path.toStdString(), wind, prov, nc); !ok) {
+    return Fail(kCommand, ok.error(), kExitFailure);
+  }
+  if (!csv.empty()) {
+    const std::string csv_path = parser.value(QStringLiteral("csv")).toStdString();
+    if (auto ok = WriteFileAtomically(csv_path, csv); !ok) {
+      std::error_code ignored;
+      std::filesystem::remove(out_path.toStdString(), ignored);  // nothing half-written
+      return Fail(kCommand, ok.error().At(csv_path), kExitFailure);
+    }
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+  const auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  const ApplySummary& apply = product->result.apply;
+  if (parser.isSet(QStringLiteral("json"))) {
+    nlohmann::json j = {{"config", config_path.toStdString()},
+                        {"output", out_path.toStdString()},
+                        {"samples", wind.size()},
+                        {"output_rate_hz", config->output_rate_hz},
+                        {"offsets", OffsetsJson(product->aligned)},
+                        {"utc_minus_reference_s", Num(product->aligned.utc_minus_reference_s)},
+                        {"probe",
+                         {{"samples", apply.samples},
+                          {"low_denominator", apply.low_denominator},
+                          {"outside_cone", apply.outside_cone},
+                          {"outside_speed", apply.outside_speed},
+                          {"invalid", apply.invalid}}},
+                        {"timings_s",
+                         {{"read", product->read_s},
+                          {"align", product->align_s},
+                          {"wind", product->wind_s},
+                          {"write", secs(t1, t2)},
+                          {"total", secs(t0, t2)}}},
+                        {"notes", product->notes}};
+    if (!config->truth.empty()) {
+      auto truth = TruthJson(*config, *product);
+      if (!truth) return Fail(kCommand, truth.error());
+      j["truth"] = *truth;
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("flight %s: %zu samples at %s Hz -> %s\n", config->flight_id.c_str(), wind.size(),
+                Fixed(config->output_rate_hz, 0).c_str(), qPrintable(out_path));
+    for (const flight::ClockOffset& c : product->aligned.offsets) {
+      std::printf("  %-10s %-9s offset %+12.4f s  peak %.3f (second %.3f)  %s\n", c.stream.c_str(),
+                  c.method.c_str(), c.offset_s, c.peak_correlation, c.second_peak_correlation,
+                  c.signals.c_str());
+    }
+    for (const std::string& n : product->notes) std::printf("  note: %s\n", n.c_str());
+    std::printf("  %.2f s (read %.2f, align %.2f, wind %.2f, write %.2f)\n", secs(t0, t2),
+                product->read_s, product->align_s, product->wind_s, secs(t1, t2));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunFlight(const QStringList& arguments) {
+  const QString sub = arguments.size() > 1 ? arguments[1] : QString();
+  QStringList rest = arguments.mid(1);
+  if (sub == QStringLiteral("process")) return RunProcess(rest);
+  std::fprintf(stderr,
+               "usage: probecal flight process --config FLIGHT.json -o OUT.nc [--csv OUT.csv] "
+               "[--json]\n");
+  return sub.isEmpty() || sub == QStringLiteral("--help") ? kExitOk : kExitBadInput;
+}
+
+}  // namespace probecal::app

@@ -1,0 +1,136 @@
+// Reading the files of a FLIGHT.json into streams (flight_process.hpp, LoadFlightStreams). Each
+// reader is pure; this file adds the file names to errors and turns the readers' recoveries
+// (skipped bytes, dropped rows) into notes for the report.
+#include <string>
+
+#include "probecal/core/dataflash/autopilot.hpp"
+#include "probecal/core/dataflash/reader.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/flight/flight_process.hpp"
+#include "probecal/core/instruments/imet_xq.hpp"
+#include "probecal/core/instruments/probe_daq.hpp"
+#include "probecal/core/instruments/sonic.hpp"
+#include "probecal/core/instruments/vn300.hpp"
+#include "probecal/core/ulog/ulog_autopilot.hpp"
+#include "probecal/core/ulog/ulog_reader.hpp"
+
+namespace probecal::flight {
+namespace {
+
+std::string Name(const std::filesystem::path& p) { return p.string(); }
+
+template <class T>
+Result<T> Named(Result<T> r, const std::filesystem::path& file) {
+  if (!r) return std::unexpected(r.error().At(Name(file)));
+  return r;
+}
+
+Result<AutopilotSeries> LoadAutopilot(const StreamFile& s, std::vector<std::string>& notes) {
+  auto bytes = ReadFileBytes(s.file);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto log = s.format == "ulog" ? ulog::ReadULog(*bytes) : dataflash::ReadDataFlash(*bytes);
+  if (!log) return std::unexpected(log.error().At(Name(s.file)));
+  const logs::LogDiagnostics& d = log->diagnostics;
+  if (d.skipped_bytes || d.truncated_tail || d.dropouts) {
+    notes.push_back(Name(s.file) + ": skipped " + std::to_string(d.skipped_bytes) +
+                    " corrupt bytes in " + std::to_string(d.resync_events) +
+                    " places, truncated tail " + std::to_string(d.truncated_tail) +
+                    " bytes, dropouts " + std::to_string(d.dropouts));
+  }
+  auto series =
+      s.format == "ulog" ? ulog::ExtractAutopilotFromUlog(*log) : dataflash::ExtractAutopilot(*log);
+  return Named(std::move(series), s.file);
+}
+
+Result<InsSeries> LoadIns(const StreamFile& s, std::vector<std::string>& notes) {
+  auto bytes = ReadFileBytes(s.file);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto r = instruments::ReadVn300Stream(*bytes);
+  if (!r) return std::unexpected(r.error().At(Name(s.file)));
+  if (r->crc_failures || r->skipped_bytes || r->incomplete_packets || r->truncated_tail) {
+    notes.push_back(Name(s.file) + ": " + std::to_string(r->packets) + " packets, " +
+                    std::to_string(r->crc_failures) + " CRC failures, " +
+                    std::to_string(r->skipped_bytes) + " skipped bytes, " +
+                    std::to_string(r->incomplete_packets) + " packets without a needed field");
+  }
+  return std::move(r->ins);
+}
+
+Result<ProbeDaqSeries> LoadProbe(const ProbeDaqStream& s) {
+  auto bytes = ReadFileBytes(s.file);
+  if (!bytes) return std::unexpected(bytes.error());
+  instruments::ProbeDaqReadOptions o;
+  if (s.transducers) {
+    instruments::TransducerMap map;
+    for (std::size_t i = 0; i < 5; ++i) {
+      map.holes[i].pa_per_volt = (*s.transducers)[i].pa_per_volt;
+      map.holes[i].zero_offset_v = (*s.transducers)[i].zero_offset_v;
+    }
+    o.transducers = map;
+  }
+  auto r = instruments::ReadProbeDaqFile(*bytes, o);
+  if (!r) return std::unexpected(r.error().At(Name(s.file)));
+  if (r->units != s.units) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "the file holds " + r->units +
+                                     " but the flight configuration "
+                                     "says units \"" +
+                                     s.units + "\"",
+                                 Name(s.file), 0, -1});
+  }
+  return std::move(r->series);
+}
+
+Result<PtuSeries> LoadPtu(const StreamFile& s, std::vector<std::string>& notes) {
+  auto bytes = ReadFileBytes(s.file);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto r = instruments::ReadImetXqDetailed(*bytes);
+  if (!r) return std::unexpected(r.error().At(Name(s.file)));
+  if (r->no_fix_rows) {
+    notes.push_back(Name(s.file) + ": dropped " + std::to_string(r->no_fix_rows) +
+                    " rows without a GPS fix");
+  }
+  return std::move(r->series);
+}
+
+Result<SonicSeries> LoadSonic(const StreamFile& s) {
+  auto bytes = ReadFileBytes(s.file);
+  if (!bytes) return std::unexpected(bytes.error());
+  return Named(instruments::ReadSonicCsv(*bytes), s.file);
+}
+
+}  // namespace
+
+Result<FlightStreams> LoadFlightStreams(const FlightConfig& config,
+                                        const ProgressCallback& progress) {
+  if (auto ok = config.Validate(); !ok) return std::unexpected(ok.error());
+  FlightStreams s;
+  const auto cancelled = [] { return MakeError(ErrorCode::kCancelled, "cancelled"); };
+  if (!ReportProgress(progress, 0.0, "reading the autopilot log")) return cancelled();
+  auto ap = LoadAutopilot(config.autopilot, s.notes);
+  if (!ap) return std::unexpected(ap.error());
+  s.autopilot = std::move(*ap);
+  if (!ReportProgress(progress, 0.15, "reading the INS")) return cancelled();
+  auto ins = LoadIns(config.ins, s.notes);
+  if (!ins) return std::unexpected(ins.error());
+  s.ins = std::move(*ins);
+  if (!ReportProgress(progress, 0.3, "reading the probe DAQ")) return cancelled();
+  auto probe = LoadProbe(config.probe_daq);
+  if (!probe) return std::unexpected(probe.error());
+  s.probe = std::move(*probe);
+  if (config.ptu.present()) {
+    if (!ReportProgress(progress, 0.85, "reading the PTU")) return cancelled();
+    auto ptu = LoadPtu(config.ptu, s.notes);
+    if (!ptu) return std::unexpected(ptu.error());
+    s.ptu = std::move(*ptu);
+  }
+  if (config.sonic.present()) {
+    auto sonic = LoadSonic(config.sonic);
+    if (!sonic) return std::unexpected(sonic.error());
+    s.sonic = std::move(*sonic);
+  }
+  ReportProgress(progress, 1.0, "read");
+  return s;
+}
+
+}  // namespace probecal::flight
