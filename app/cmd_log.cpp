@@ -16,18 +16,32 @@
 namespace probecal::app {
 namespace {
 
-int RunInfo(const QStringList& arguments) {
+// Takes the FILE out of the arguments (the option parser of the commands takes no positional
+// arguments): the first argument after the subcommand that is not an option or its value.
+QString TakeFile(QStringList& arguments) {
+  for (int i = 1; i < arguments.size(); ++i) {
+    if (arguments[i].startsWith(QLatin1Char('-'))) {
+      if (arguments[i] == QStringLiteral("--messages") || arguments[i] == QStringLiteral("-o") ||
+          arguments[i] == QStringLiteral("--output")) {
+        ++i;  // skip the option's value
+      }
+      continue;
+    }
+    return arguments.takeAt(i);
+  }
+  return {};
+}
+
+int RunInfo(QStringList arguments) {
+  const QString file = TakeFile(arguments);
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
       "Message types, counts, rates and time span of a DataFlash (.bin) or ULog (.ulg) log."));
-  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("The log."));
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print JSON instead of a table.")});
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
-  if (parser.positionalArguments().size() != 1) {
-    return FailUsage("log info", QStringLiteral("give exactly one FILE"));
-  }
-  const std::string path = parser.positionalArguments().front().toStdString();
+  if (file.isEmpty()) return FailUsage("log info", QStringLiteral("give the log FILE"));
+  const std::string path = file.toStdString();
   auto log = flight::ReadFlightLogFile(path);
   if (!log) return Fail("log info", log.error());
   const logs::LogSummary summary = logs::SummariseLog(*log);
@@ -42,12 +56,12 @@ int RunInfo(const QStringList& arguments) {
   return kExitOk;
 }
 
-int RunExport(const QStringList& arguments) {
+int RunExport(QStringList arguments) {
+  const QString file = TakeFile(arguments);
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
       "Export messages of a DataFlash or ULog log as one merged CSV (scaled values, a column per "
       "field, rows at the union of the messages' time stamps)."));
-  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("The log."));
   parser.addOption(
       {QStringLiteral("messages"),
        QStringLiteral("Comma-separated message names (GPS, GPS[1], vehicle_attitude)."),
@@ -57,11 +71,11 @@ int RunExport(const QStringList& arguments) {
                     QStringLiteral("OUT.csv")});
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
-  if (parser.positionalArguments().size() != 1 || !parser.isSet(QStringLiteral("messages")) ||
+  if (file.isEmpty() || !parser.isSet(QStringLiteral("messages")) ||
       !parser.isSet(QStringLiteral("output"))) {
     return FailUsage("log export", QStringLiteral("give FILE, --messages and -o"));
   }
-  const std::string path = parser.positionalArguments().front().toStdString();
+  const std::string path = file.toStdString();
   std::vector<std::string> names;
   for (const QString& m :
        parser.value(QStringLiteral("messages")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {

@@ -47,3 +47,11 @@ probecal_add_gtest(probecal_library_cli_tests
   LIBS probecal::core nlohmann_json::nlohmann_json)
 target_compile_definitions(probecal_library_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>")
 add_dependencies(probecal_library_cli_tests probecal)
+
+# Issue #5 as a user runs it: simulate-flight -> flight process -> NetCDF (ncdump), log info/export.
+probecal_add_gtest(probecal_flight_cli_tests
+  SOURCES flight_cli_test.cpp
+  LIBS probecal::core nlohmann_json::nlohmann_json)
+target_compile_definitions(probecal_flight_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
+                                                             PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(probecal_flight_cli_tests probecal)

@@ -1,0 +1,94 @@
+// Issue 5 as a user runs it: simulate-flight writes a flight in the real formats, flight process
+// turns it into CF NetCDF whose header ncdump shows with the required names, units and
+// standard names; log info and log export on the real DataFlash and ULog fixtures; bad input is
+// an error naming the file, with nothing half-written.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_fixture.hpp"
+
+namespace probecal::cli_test {
+namespace {
+
+const std::string kData = PROBECAL_TEST_DATA_DIR;
+
+TEST_F(Cli, SimulatedFlightProcessesToNetcdfWithTheCfNames) {
+  const std::string scenario =
+      std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/orbit-laminar.json";
+  auto sim = Probecal("simulate-flight --scenario '" + scenario +
+                      "' --biases none --duration 120 -o '" + Path("f") + "'");
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  auto run = Probecal("flight process --config '" + Path("f/flight.json") + "' -o '" +
+                      Path("wind.nc") + "' --csv '" + Path("wind.csv") + "' --json");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto report = nlohmann::json::parse(run.out);
+  ASSERT_EQ(report["offsets"].size(), 3u);
+  EXPECT_EQ(report["offsets"][1]["stream"], "probe_daq");
+  EXPECT_GT(report["offsets"][1]["peak_correlation"].get<double>(), 0.9);
+  EXPECT_GT(report["samples"].get<int>(), 20000);
+  EXPECT_TRUE(report["timings_s"].contains("total"));
+  ASSERT_TRUE(report.contains("truth"));
+  EXPECT_LT(report["truth"]["upward"]["rmse"].get<double>(), 0.1);
+  EXPECT_TRUE(fs::exists(Path("wind.csv")));
+
+  if (std::system("ncdump -h /dev/null >/dev/null 2>&1") == 127) GTEST_SKIP() << "no ncdump";
+  const std::string header = Path("header.txt");
+  ASSERT_EQ(std::system(("ncdump -h '" + Path("wind.nc") + "' > '" + header + "'").c_str()), 0);
+  const std::string cdl = probecal::ReadFileBytes(header).value_or("");
+  for (const char* needle :
+       {"eastward_wind:standard_name = \"eastward_wind\"", "northward_wind:units = \"m s-1\"",
+        "upward_air_velocity:standard_name = \"upward_air_velocity\"",
+        "wind_direction:standard_name = \"wind_from_direction\"", "air_temperature:units = \"K\"",
+        "air_pressure:units = \"Pa\"", "time:units = \"seconds since 1970-01-01",
+        ":Conventions = \"CF-1.8, WMO-CF-1.0\"", ":featureType = \"trajectory\"",
+        ":probe_name = ", ":calibration_version = ", ":software_version = \"probecal"}) {
+    EXPECT_NE(cdl.find(needle), std::string::npos) << needle;
+  }
+}
+
+TEST_F(Cli, FlightProcessNamesABrokenFileAndWritesNothing) {
+  const std::string scenario =
+      std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/orbit-laminar.json";
+  ASSERT_EQ(
+      Probecal("simulate-flight --scenario '" + scenario + "' --duration 60 -o '" + Path("f") + "'")
+          .code,
+      0);
+  Write("f/ins.vn300", "not a VectorNav capture");
+  auto run = Probecal("flight process --config '" + Path("f/flight.json") + "' -o '" +
+                      Path("wind.nc") + "'");
+  EXPECT_EQ(run.code, 2) << run.err;
+  EXPECT_NE(run.err.find("ins.vn300"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(Path("wind.nc")));
+}
+
+TEST_F(Cli, LogInfoAndExportOnRealDataflashAndUlog) {
+  auto info = Probecal("log info '" + kData + "/flight/ardupilot/center_0003.bin' --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["format"], "dataflash");
+  bool att = false;
+  for (const auto& m : j["messages"]) att = att || m["name"] == "ATT";
+  EXPECT_TRUE(att);
+  auto ulog = Probecal("log info '" + kData + "/flight/px4/sample_log_small.ulg'");
+  ASSERT_EQ(ulog.code, 0) << ulog.err;
+  EXPECT_NE(ulog.out.find("vehicle_attitude"), std::string::npos);
+  auto exp = Probecal("log export '" + kData +
+                      "/flight/ardupilot/test_log_centre_position.BIN' --messages ATT,GPS -o '" +
+                      Path("merged.csv") + "'");
+  ASSERT_EQ(exp.code, 0) << exp.err;
+  const std::string csv = probecal::ReadFileBytes(Path("merged.csv")).value_or("");
+  EXPECT_NE(csv.find("ATT.Roll [deg]"), std::string::npos) << csv.substr(0, 300);
+  auto bad = Probecal("log export '" + kData +
+                      "/flight/ardupilot/center_0003.bin' --messages NOPE"
+                      " -o '" +
+                      Path("x.csv") + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("NOPE"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(Path("x.csv")));
+  Write("empty.bin", "");
+  EXPECT_EQ(Probecal("log info '" + Path("empty.bin") + "'").code, 2);
+}
+
+}  // namespace
+}  // namespace probecal::cli_test
