@@ -3,7 +3,10 @@
 # a bench check of the rig, a calibration sweep of probe "Kirk" (coarse grid, adaptive dwell,
 # virtual time) into the embedded SQLite probe library, the fit validated on points it never saw
 # (stored as Kirk's version 1), and its export as JSON and MATLAB .mat for the flight pipeline.
-# Also fits one bundled real Aeroprobe calibration file and applies it.
+# Also fits one bundled real Aeroprobe calibration file and applies it. Then the flight side: a
+# real ArduPilot log described, a synthetic flight with a known wind written in the real file
+# formats, its probe calibration imported as probe "Spock", and the flight processed with
+# Spock's calibration from the library into CF-1.8 NetCDF, judged against the truth.
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -39,3 +42,19 @@ $P pcf-export --pcf "$PCF" -o "$D/16328-1-validation.csv"
 $P apply --calibration "$D/16328-1.cal.json" --input "$D/16328-1-validation.csv" \
   -o "$D/16328-1-flow.csv"
 head -4 "$D/16328-1-flow.csv" | cut -c1-160
+echo "== probecal log info: a real ArduPlane 4.2.3 DataFlash log (bundled fixture)"
+$P log info tests/data/flight/ardupilot/center_0003.bin | head -14
+echo "== probecal simulate-flight: a 5-minute orbit at 18-20.5 m/s in a 3 m/s wind, real formats"
+$P simulate-flight --scenario resources/flights/orbit-laminar.json --biases none --duration 300 \
+  -o "$D/flight"
+echo "== probecal import calibration: the simulated probe's calibration as probe Spock"
+$P probe add Spock --serial SIM-hemisphere --notes "demo flight probe (hemisphere model)" --db "$DB"
+$P import calibration "$D/flight/calibration.json" --probe Spock --db "$DB"
+sed 's|"file": "calibration.json"|"probe": "Spock", "database": "../probecal.db"|' \
+  "$D/flight/flight.json" > "$D/flight/flight-spock.json"
+echo "== probecal flight process: align, calibrate (Spock from the library), wind -> NetCDF"
+$P flight process --config "$D/flight/flight-spock.json" -o "$D/flight/wind.nc" \
+  --csv "$D/flight/wind.csv"
+$P flight process --config "$D/flight/flight-spock.json" -o "$D/flight/wind.nc" --json |
+  sed -n '/"truth"/,$p' | head -40
+if command -v ncdump > /dev/null; then ncdump -h "$D/flight/wind.nc" | sed -n '1,12p'; fi

@@ -1,6 +1,7 @@
 // VN-300 packet decode and encode: typed members through one visitor, so that the decode and
 // the encode of a field cannot disagree on its group, bit or layout.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdio>
 #include <cstring>
@@ -140,12 +141,27 @@ std::unexpected<Error> ParseErrorAt(std::size_t offset, std::string message) {
 
 }  // namespace
 
-std::uint16_t VnCrc16(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
-  for (const std::uint8_t byte : bytes) {
-    crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(byte) << 8));
+namespace {
+
+// CRC-16/XMODEM one byte at a time: table[b] is the CRC register after shifting b through it.
+constexpr std::array<std::uint16_t, 256> MakeCrcTable() {
+  std::array<std::uint16_t, 256> table{};
+  for (unsigned b = 0; b < 256; ++b) {
+    auto crc = static_cast<std::uint16_t>(b << 8);
     for (int i = 0; i < 8; ++i) {
       crc = static_cast<std::uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
     }
+    table[b] = crc;
+  }
+  return table;
+}
+constexpr std::array<std::uint16_t, 256> kCrcTable = MakeCrcTable();
+
+}  // namespace
+
+std::uint16_t VnCrc16(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
+  for (const std::uint8_t byte : bytes) {
+    crc = static_cast<std::uint16_t>((crc << 8) ^ kCrcTable[(crc >> 8) ^ byte]);
   }
   return crc;
 }
