@@ -32,6 +32,9 @@ Result<sim::FlightSimulationOptions> Scenario(const QCommandLineParser& parser) 
     } catch (const nlohmann::json::parse_error& e) {
       return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
                                    path, 0, static_cast<std::int64_t>(e.byte)});
+    } catch (const nlohmann::json::exception& e) {  // a number beyond a double, ...
+      return std::unexpected(
+          Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(), path, 0, -1});
     }
     auto parsed = sim::ParseSimulationOptions(doc);
     if (!parsed) return std::unexpected(parsed.error().At(path));

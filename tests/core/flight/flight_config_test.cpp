@@ -97,6 +97,15 @@ TEST(FlightConfig, InvalidJsonGivesTheByteOffset) {
   EXPECT_GE(c.error().offset, 0);
 }
 
+// Regression (issue 5, fuzz target flight_config): a number beyond a double made nlohmann
+// throw out_of_range (406), which escaped the parser and aborted the process.
+TEST(FlightConfig, NumberOverflowIsAnErrorNotAnException) {
+  auto c = ParseFlightConfig("{\n  \"schema5\":11111111e1111111111111111111111, \"x\": 1}",
+                             "/d/flight.json");
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("invalid JSON"), std::string::npos) << c.error().message;
+}
+
 TEST(FlightConfig, VoltsWithATransducerMap) {
   auto c = ParseFlightConfig(Replace(kMinimal, "{\"file\": \"probe_daq.csv\"}",
                                      R"({"file": "p.csv", "units": "V", "transducers": [

@@ -141,6 +141,9 @@ class Reader {
     } catch (const json::parse_error& e) {
       return std::unexpected(Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(),
                                    source_, 0, static_cast<std::int64_t>(e.byte)});
+    } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond a double
+      return std::unexpected(
+          Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(), source_, 0, -1});
     }
     if (!doc.is_object() || OptionalString(doc, "schema") != schema) {
       return Fail("schema", "not a probecal " + std::string(what) +
