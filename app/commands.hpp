@@ -20,8 +20,8 @@ int ImportCalibration(const QStringList& arguments);  // import calibration FILE
 int RunExportCalibration(const QStringList& arguments);
 int RunCompare(const QStringList& arguments);
 int RunStepResponse(const QStringList& arguments);
-int RunLog(const QStringList& arguments);            // log info|export
-int RunFlight(const QStringList& arguments);         // flight process
+int RunLog(const QStringList& arguments);     // log info|export
+int RunFlight(const QStringList& arguments);  // flight process
 int RunSimulateFlight(const QStringList& arguments);
 
 }  // namespace probecal::app

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "flight_internal.hpp"
 #include "probecal/core/flight/flight_process.hpp"
@@ -219,27 +220,25 @@ Result<AlignedFlight> AlignFlight(const FlightConfig& config, const FlightStream
   const double probe_dt = 0.5 * dt;
   out.probe_t0_s = std::ceil(daq.time_s.front() / probe_dt) * probe_dt;
   const std::vector<double> probe_grid = UniformGrid(out.probe_t0_s, daq.time_s.back(), probe_dt);
+  const std::vector<double>* holes_in[] = {&daq.centre, &daq.right, &daq.left,
+                                           &daq.down,   &daq.up,    &daq.reference_pa};
+  std::vector<double>* holes_out[] = {&out.centre, &out.right, &out.left,
+                                      &out.down,   &out.up,    &out.reference_pa};
+  // Above the grid rate: anti-aliased; at or below it: interpolated only.
+  std::optional<signal::AntiAliasResampler> resampler;
   if (dec.input_rate_hz > 2.0 * config.output_rate_hz * 1.01) {
-    auto resampler = signal::AntiAliasResampler::Create(dec);
-    if (!resampler) return std::unexpected(resampler.error());
-    const std::vector<double>* holes_in[] = {&daq.centre, &daq.right, &daq.left,
-                                             &daq.down,   &daq.up,    &daq.reference_pa};
-    std::vector<double>* holes_out[] = {&out.centre, &out.right, &out.left,
-                                        &out.down,   &out.up,    &out.reference_pa};
-    for (int h = 0; h < 6; ++h) {
-      if (holes_in[h]->size() != daq.size()) continue;  // the optional reference
+    auto r = signal::AntiAliasResampler::Create(dec);
+    if (!r) return std::unexpected(r.error());
+    resampler = std::move(*r);
+  }
+  for (int h = 0; h < 6; ++h) {
+    if (holes_in[h]->size() != daq.size()) continue;  // the optional reference
+    if (resampler) {
       holes_out[h]->resize(probe_grid.size());
       if (auto ok = resampler->Apply(daq.time_s, *holes_in[h], probe_grid, *holes_out[h]); !ok) {
         return std::unexpected(ok.error());
       }
-    }
-  } else {  // already at (or below) the grid rate: interpolate only
-    const std::vector<double>* holes_in[] = {&daq.centre, &daq.right, &daq.left,
-                                             &daq.down,   &daq.up,    &daq.reference_pa};
-    std::vector<double>* holes_out[] = {&out.centre, &out.right, &out.left,
-                                        &out.down,   &out.up,    &out.reference_pa};
-    for (int h = 0; h < 6; ++h) {
-      if (holes_in[h]->size() != daq.size()) continue;
+    } else {
       auto r = Cubic(daq.time_s, *holes_in[h], probe_grid, 0.1);
       if (!r) return std::unexpected(r.error());
       *holes_out[h] = std::move(*r);
@@ -252,13 +251,13 @@ Result<AlignedFlight> AlignFlight(const FlightConfig& config, const FlightStream
                      "alignment.probe_daq: the probe DAQ has no UTC time; use auto or fixed");
   }
   if (how.method != StreamAlignment::Method::kFixed) {
-    auto speed = ProbeAirspeed(out, probe_grid, calibration);
-    if (!speed) return std::unexpected(speed.error());
     if (ap.airspeed.time_s.size() < 4) {
       return MakeError(ErrorCode::kInvalidArgument,
                        "probe_daq: the autopilot log has no airspeed to align the probe with; "
                        "set alignment.probe_daq.method to fixed with offset_s");
     }
+    auto speed = ProbeAirspeed(out, probe_grid, calibration);
+    if (!speed) return std::unexpected(speed.error());
     auto c = Correlate("probe_daq", "probe airspeed vs autopilot airspeed (ARSP)",
                        ap.airspeed.time_s, ap.airspeed.airspeed_mps, 1.0, probe_grid, *speed, 0.1,
                        how.guess_s, config.alignment, dt);
