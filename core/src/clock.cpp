@@ -1,5 +1,6 @@
 #include "probecal/core/clock.hpp"
 
+#include <algorithm>
 #include <thread>
 
 namespace probecal {
@@ -36,7 +37,54 @@ void VirtualClock::RemoveQuiescer(int id) {
   std::erase_if(quiescers_, [id](const auto& q) { return q.first == id; });
 }
 
+void VirtualClock::NoteSent(std::string_view port, std::size_t bytes) {
+  std::lock_guard lock(ledger_mutex_);
+  auto it = ledger_.find(port);
+  if (it != ledger_.end()) it->second.sent += bytes;
+}
+
+void VirtualClock::TrackPort(std::string_view port) {
+  std::lock_guard lock(ledger_mutex_);
+  ledger_.insert_or_assign(std::string(port), InFlight{});
+}
+
+void VirtualClock::UntrackPort(std::string_view port) {
+  {
+    std::lock_guard lock(ledger_mutex_);
+    if (auto it = ledger_.find(port); it != ledger_.end()) ledger_.erase(it);
+  }
+  ledger_changed_.notify_all();
+}
+
+void VirtualClock::NoteReceived(std::string_view port, std::size_t bytes) {
+  {
+    std::lock_guard lock(ledger_mutex_);
+    auto it = ledger_.find(port);
+    if (it == ledger_.end()) return;  // not tracked
+    // Never beyond what was noted: bytes from a forgotten connection give no credit.
+    it->second.received = std::min(it->second.received + bytes, it->second.sent);
+  }
+  ledger_changed_.notify_all();
+}
+
+void VirtualClock::ForgetInFlight(std::string_view port) {
+  {
+    std::lock_guard lock(ledger_mutex_);
+    auto it = ledger_.find(port);
+    if (it == ledger_.end()) return;
+    it->second.received = it->second.sent;
+  }
+  ledger_changed_.notify_all();
+}
+
 void VirtualClock::Advance(Nanoseconds d) {
+  {
+    std::unique_lock lock(ledger_mutex_);
+    ledger_changed_.wait_for(lock, delivery_wait_.load(), [this] {
+      return std::ranges::all_of(ledger_,
+                                 [](const auto& p) { return p.second.received >= p.second.sent; });
+    });
+  }
   {
     std::lock_guard lock(quiescers_mutex_);
     for (const auto& q : quiescers_) q.second();

@@ -15,6 +15,7 @@ probecal_add_gtest(probecal_core_tests
     surface_fit_test.cpp
     units_test.cpp
     validation_test.cpp
+    virtual_clock_test.cpp
   LIBS probecal::core probecal::test_support)
 add_subdirectory(logs)
 add_subdirectory(dataflash)

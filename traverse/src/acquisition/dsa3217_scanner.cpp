@@ -89,7 +89,10 @@ Dsa3217Scanner::~Dsa3217Scanner() {
 Status Dsa3217Scanner::Send(std::string_view text) {
   if (!transport_) return PortError(port_, ErrorCode::kIo, "not connected");
   const auto* data = reinterpret_cast<const std::uint8_t*>(text.data());
-  return transport_->Write(std::span(data, text.size()), options_.write_timeout);
+  clock_->NoteSent(port_, text.size());
+  auto written = transport_->Write(std::span(data, text.size()), options_.write_timeout);
+  if (!written) clock_->ForgetInFlight(port_);
+  return written;
 }
 
 Status Dsa3217Scanner::Request(std::string_view text) {

@@ -73,10 +73,14 @@ Result<streamer::Reply> StreamerScanner::Transact(const streamer::Command& comma
   if (!transport_) return PortError(port_, ErrorCode::kIo, "not connected");
   auto& st = *state_;
   const std::string text = streamer::FormatCommand(command);
+  clock_->NoteSent(port_, text.size());
   auto written =
       transport_->Write(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
                         options_.write_timeout);
-  if (!written) return std::unexpected(written.error());
+  if (!written) {
+    clock_->ForgetInFlight(port_);
+    return std::unexpected(written.error());
+  }
   const auto deadline = Steady::now() + options_.reply_timeout;
   while (true) {
     while (auto event = st.decoder.Next()) {

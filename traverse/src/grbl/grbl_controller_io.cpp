@@ -42,9 +42,13 @@ Status GrblController::Write(std::string_view bytes) {
     input_.clear();
     resync_ = false;
   }
+  clock_->NoteSent(transport_->port(), bytes.size());
   auto written = transport_->Write(
       {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, options_.reply_timeout);
-  if (!written) return LinkFailure(written.error());
+  if (!written) {
+    clock_->ForgetInFlight(transport_->port());
+    return LinkFailure(written.error());
+  }
   return {};
 }
 

@@ -30,8 +30,10 @@ DeviceServerBase::~DeviceServerBase() {
 Status DeviceServerBase::Start(std::string port) {
   port_ = std::move(port);
   if (wake_fd_ < 0) return SystemError(port_, "cannot create the server's wake-up event", errno);
-  if (auto* virtual_clock = dynamic_cast<VirtualClock*>(clock_.get())) {
-    quiescer_id_ = virtual_clock->AddQuiescer([this] { Quiesce(); });
+  virtual_clock_ = dynamic_cast<VirtualClock*>(clock_.get());
+  if (virtual_clock_ != nullptr) {
+    virtual_clock_->TrackPort(port_);
+    quiescer_id_ = virtual_clock_->AddQuiescer([this] { Quiesce(); });
   }
   try {
     thread_ = std::jthread([this](std::stop_token stop) { Serve(std::move(stop)); });
@@ -44,7 +46,8 @@ Status DeviceServerBase::Start(std::string port) {
 void DeviceServerBase::Stop() {
   std::lock_guard lock(stop_mutex_);
   if (quiescer_id_ >= 0) {
-    static_cast<VirtualClock*>(clock_.get())->RemoveQuiescer(quiescer_id_);
+    virtual_clock_->RemoveQuiescer(quiescer_id_);
+    virtual_clock_->UntrackPort(port_);
     quiescer_id_ = -1;
   }
   if (!thread_.joinable()) return;
@@ -101,8 +104,15 @@ void DeviceServerBase::Wait(std::span<pollfd> fds) {
 }
 
 void DeviceServerBase::DeviceReceive(std::span<const std::uint8_t> bytes) {
-  std::lock_guard lock(device_mutex_);
-  device_->Receive(bytes, clock_->Now());
+  {
+    std::lock_guard lock(device_mutex_);
+    device_->Receive(bytes, clock_->Now());
+  }
+  if (virtual_clock_ != nullptr) virtual_clock_->NoteReceived(port_, bytes.size());
+}
+
+void DeviceServerBase::NewConnection() {
+  if (virtual_clock_ != nullptr) virtual_clock_->ForgetInFlight(port_);
 }
 
 void DeviceServerBase::DevicePoll(std::vector<std::uint8_t>& pending) {
@@ -118,8 +128,11 @@ bool DeviceServerBase::DeviceWantsDisconnect() {
 }
 
 void DeviceServerBase::DeviceDisconnected() {
-  std::lock_guard lock(device_mutex_);
-  device_->Disconnected(clock_->Now());
+  {
+    std::lock_guard lock(device_mutex_);
+    device_->Disconnected(clock_->Now());
+  }
+  NewConnection();  // what the host sent on the old connection is lost
 }
 
 bool DeviceServerBase::Flush(int fd, std::vector<std::uint8_t>& pending, bool is_socket) {

@@ -57,7 +57,10 @@ class DeviceServerBase : public DeviceServer {
   // device->Poll(now) appended to `pending`, trimmed to kMaxPendingOutput.
   void DevicePoll(std::vector<std::uint8_t>& pending);
   bool DeviceWantsDisconnect();
+  // Tells the device (and forgets the bytes in flight on the old connection).
   void DeviceDisconnected();
+  // A client connected: bytes noted as sent before are not for this connection.
+  void NewConnection();
 
   // Writes what `fd` accepts now; false when the peer is gone.
   static bool Flush(int fd, std::vector<std::uint8_t>& pending, bool is_socket);
@@ -67,6 +70,7 @@ class DeviceServerBase : public DeviceServer {
 
   std::shared_ptr<SimulatedDevice> device_;
   std::shared_ptr<Clock> clock_;
+  VirtualClock* virtual_clock_ = nullptr;  // clock_ when it is virtual
   std::string port_;
   std::mutex device_mutex_;
   std::mutex input_mutex_;

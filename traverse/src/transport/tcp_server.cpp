@@ -85,6 +85,7 @@ void TcpServer::Serve(std::stop_token stop) {
       if (client_ >= 0) {
         const int on = 1;
         ::setsockopt(client_, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+        NewConnection();
         std::lock_guard input(input_mutex());
         SetInputFd(client_);
       }

@@ -54,8 +54,10 @@ std::unexpected<Error> VxmController::Garbled(const Error& codec_error) {
 Status VxmController::Send(std::string_view line) {
   if (!transport_) return Fail(ErrorCode::kIo, "no transport");
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(line.data());
+  clock_->NoteSent(transport_->port(), line.size());
   auto written = transport_->Write(std::span(bytes, line.size()), options_.write_timeout);
   if (!written) {
+    clock_->ForgetInFlight(transport_->port());
     return Lost(ErrorCode::kIo,
                 "sending \"" + vxm::EscapeBytes(line) + "\": " + written.error().message);
   }
