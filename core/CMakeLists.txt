@@ -48,3 +48,4 @@ add_subdirectory(src/wind)         # rotations and the wind equation (paper 001 
 add_subdirectory(src/output)       # CF-1.8 NetCDF (libnetcdf) and CSV wind files
 add_subdirectory(src/sim)          # the synthetic flight
 add_subdirectory(src/flight)       # flight configuration and the processing pipeline
+add_subdirectory(src/bias)         # the in-flight bias correction (paper 000)

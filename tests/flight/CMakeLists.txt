@@ -4,3 +4,10 @@ probecal_add_gtest(probecal_flight_pipeline_tests
   SOURCES
     flight_pipeline_test.cpp
   LIBS probecal::calibration probecal::core)
+
+# Issue 6: the in-flight bias correction on synthetic flights with injected biases.
+probecal_add_gtest(probecal_bias_tests
+  SOURCES
+    bias_problem_test.cpp
+    bias_correction_test.cpp
+  LIBS probecal::calibration probecal::core)

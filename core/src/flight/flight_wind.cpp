@@ -22,17 +22,14 @@ double OffsetOf(const AlignedFlight& a, const char* stream) {
 
 }  // namespace
 
-Result<WindComputation> ComputeFlightWind(const FlightConfig& config, const AlignedFlight& a,
-                                          const ProbeCalibration& calibration,
-                                          const BiasParameters& bias) {
-  if (!(bias.zeta > 0.0) || !std::isfinite(bias.delta_t_s)) {
-    return MakeError(ErrorCode::kInvalidArgument, "bias: zeta must be > 0 and dt finite");
+Status ComputeProbeFlow(const AlignedFlight& a, const ProbeCalibration& calibration,
+                        double delta_t_s, FlowSolution& flow, ApplySummary* summary) {
+  if (!std::isfinite(delta_t_s)) {
+    return MakeError(ErrorCode::kInvalidArgument, "bias: dt must be finite");
   }
   const std::size_t n = a.size();
   std::array<std::vector<double>, 6> holes;
-  if (auto ok = ProbePressuresAt(a, OffsetOf(a, "probe_daq"), bias.delta_t_s, holes); !ok) {
-    return std::unexpected(ok.error());
-  }
+  if (auto ok = ProbePressuresAt(a, OffsetOf(a, "probe_daq"), delta_t_s, holes); !ok) return ok;
   PressureSeries p;
   p.centre = holes[0];
   p.right = holes[1];
@@ -48,10 +45,19 @@ Result<WindComputation> ComputeFlightWind(const FlightConfig& config, const Alig
   }
   if (a.temperature_k.size() == n) p.temperature_k = a.temperature_k;
   if (a.relative_humidity_pct.size() == n) p.relative_humidity = a.relative_humidity_pct;
+  return ApplyCalibrationInto(calibration, p, {}, flow, summary);
+}
 
+Result<WindComputation> ComputeFlightWind(const FlightConfig& config, const AlignedFlight& a,
+                                          const ProbeCalibration& calibration,
+                                          const BiasParameters& bias) {
+  if (!(bias.zeta > 0.0) || !std::isfinite(bias.delta_t_s)) {
+    return MakeError(ErrorCode::kInvalidArgument, "bias: zeta must be > 0 and dt finite");
+  }
+  const std::size_t n = a.size();
   WindComputation out;
   FlowSolution flow;
-  if (auto ok = ApplyCalibrationInto(calibration, p, {}, flow, &out.apply); !ok) {
+  if (auto ok = ComputeProbeFlow(a, calibration, bias.delta_t_s, flow, &out.apply); !ok) {
     return std::unexpected(ok.error());
   }
   // Q = zeta Q_m scales the speed by sqrt(zeta); the angles stay.

@@ -81,6 +81,12 @@ struct BiasParameters {
   double delta_t_s = 0.0;
 };
 
+// The probe's relative velocity U_r (probe axes) at the output times, its time base shifted by
+// dt (paper 000 Eq. 11): the probe pressures re-interpolated, then the calibration applied. The
+// first half of ComputeFlightWind; the bias correction starts from it.
+Status ComputeProbeFlow(const AlignedFlight& aligned, const ProbeCalibration& calibration,
+                        double delta_t_s, FlowSolution& flow, ApplySummary* summary = nullptr);
+
 struct WindComputation {
   WindSeries wind;
   ApplySummary apply;

@@ -1,0 +1,102 @@
+// The in-flight bias correction of paper 000: find Delta-epsilon = {dtheta, dphi, dgamma, zeta,
+// dt} (Eqs. 7-11) on a calibration segment of the flight so the wind no longer depends on the
+// aircraft's direction of travel and has no mean vertical component.
+//
+// Methods (issue 6; numbers of a NumPy study there):
+//   staged (default)  rounds of: dt by a scan over its whole range of the horizontal variance
+//                     through several filters at once (plain Eq. 15 up to high-passed at
+//                     ~1 Hz), keeping the filter with the smallest predicted error (in
+//                     turbulence the slow gusts the airframe follows bias the plain variance;
+//                     in laminar flow only the slow manoeuvres carry dt); dtheta on |<W>|
+//                     (Eq. 16); (zeta, dphi, dgamma) on Eq. 14 (or Eq. 15). NLopt's bounded
+//                     Nelder-Mead (LN_NELDERMEAD) refines every stage
+//   paper             the paper's literal order (dt on Eq. 14 first, with the other biases still
+//                     uncorrected; it runs away in dt on orbits), kept so users can see why
+//   joint             one least-squares problem in Ceres over all five from one staged round, the
+//                     residuals weighted by their noise (effective sample sizes from batch
+//                     means), with the covariance of Delta-epsilon
+// Bounds: angles +-10 deg (dphi +-3 deg by default: weakly identifiable on an orbit, it runs
+// away and drags dtheta), zeta 0.8-1.25, |dt| <= 5 s. A parameter that ends at a bound is a
+// warning, as are too few direction changes; a segment that is too short or NaN-ridden is an
+// error.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "probecal/core/bias/bias_problem.hpp"
+#include "probecal/core/progress.hpp"
+
+namespace probecal::bias {
+
+enum class BiasMethod { kStaged, kPaperLiteral, kJoint };
+enum class BiasObjective { kConditioned, kVariance };
+std::string_view ToString(BiasMethod m);
+std::string_view ToString(BiasObjective o);
+Result<BiasMethod> ParseBiasMethod(std::string_view text);
+Result<BiasObjective> ParseBiasObjective(std::string_view text);
+
+struct BiasCorrectionOptions {
+  BiasMethod method = BiasMethod::kStaged;
+  BiasObjective objective = BiasObjective::kConditioned;
+  // Seconds from the first sample of the aligned flight; empty: chosen automatically.
+  std::optional<std::array<double, 2>> segment_s;
+  double max_angle_deg = 10.0;
+  double max_phi_deg = 3.0;
+  double zeta_min = 0.8, zeta_max = 1.25;
+  double max_abs_dt_s = 5.0;
+  double highpass_hz = 1.0;      // the dt objective's cutoff
+  double dt_scan_step_s = 0.05;  // every dt stage scans the whole range first
+  int rounds = 3;
+  int max_evaluations_per_stage = 300;
+  double min_segment_s = 60.0;
+  int min_direction_changes = 4;  // sign changes of the conditioning velocity component
+
+  [[nodiscard]] Status Validate() const;
+};
+
+struct StageReport {
+  std::string name;       // "dt scan", "dtheta", "zeta, dphi, dgamma", "dt", "joint"
+  std::string objective;  // "Eq. 14", "Eq. 15", "|<W>| (Eq. 16)", "high-passed variance"
+  int evaluations = 0;
+  double before = 0.0, after = 0.0;
+};
+
+struct SegmentReport {
+  double t0_s = 0.0, t1_s = 0.0;   // seconds from the first aligned sample
+  std::size_t begin = 0, end = 0;  // aligned sample indices
+  std::string reason;
+  int direction_changes = 0;
+};
+
+struct BiasCorrectionSummary {
+  BiasParameters parameters;
+  std::optional<std::array<double, kParameters>> sigma;  // joint: standard deviations
+  std::array<std::array<double, kParameters>, kParameters> covariance{};
+  std::string method, objective;
+  std::string conditioning_axis;
+  double objective_before = 0.0, objective_after = 0.0;  // the chosen objective (14 or 15)
+  double mean_w_before = 0.0, mean_w_after = 0.0;        // m/s
+  double highpass_variance_before = 0.0, highpass_variance_after = 0.0;
+  SegmentReport segment;
+  int iterations = 0;  // objective evaluations, all stages
+  double elapsed_s = 0.0;
+  std::vector<StageReport> stages;
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;
+};
+
+// The calibration segment: options.segment_s, or the longest stretch of steady ground speed
+// (no take-off, landing or loiter changes) with enough direction changes.
+Result<SegmentReport> ChooseSegment(const flight::AlignedFlight& aligned,
+                                    const BiasCorrectionOptions& options);
+
+Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
+                                             const flight::AlignedFlight& aligned,
+                                             const ProbeCalibration& calibration,
+                                             const BiasCorrectionOptions& options,
+                                             const ProgressCallback& progress = {});
+
+}  // namespace probecal::bias

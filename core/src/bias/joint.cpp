@@ -1,0 +1,302 @@
+// The joint method (bias_correction.hpp): one weighted least-squares problem in Ceres over all
+// five biases. Residuals, each divided by its noise so the covariance (J^T J)^-1 means something:
+//   the high-passed horizontal wind at every other sample (dt; noise: its rms, inflated by its
+//     lag-one correlation), the mean vertical wind (dtheta; noise from batch means over 10 s),
+//   and the conditioned differences of Eqs. 12-13 (zeta, dphi, dgamma; batch means per side),
+//     or for Eq. 15 the horizontal wind about its mean at every 20th sample.
+// Every residual is a linear filter of the wind, so the Jacobian is the same filter applied to
+// BiasProblem's exact derivatives. Weights are set at the starting point and once more at the
+// first solution; the covariance comes from ceres::Covariance (dense SVD, rank-safe).
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <limits>
+
+#include "bias_internal.hpp"
+
+namespace probecal::bias::detail {
+namespace {
+
+constexpr std::size_t kHighPassStride = 2;
+constexpr std::size_t kVarianceStride = 20;
+constexpr double kBatchSeconds = 10.0;
+
+// Standard error of the mean of the time-ordered samples of x (where take(i)) by batch means.
+double BatchStandardError(std::span<const double> x, const std::vector<std::uint8_t>* side,
+                          int which, std::size_t batch) {
+  std::vector<double> means;
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if ((side != nullptr && (*side)[i] != which) || !std::isfinite(x[i])) continue;
+    sum += x[i];
+    if (++count == batch) {
+      means.push_back(sum / static_cast<double>(batch));
+      sum = 0.0;
+      count = 0;
+    }
+  }
+  if (means.size() < 3) return std::numeric_limits<double>::quiet_NaN();
+  double m = 0.0, m2 = 0.0;
+  for (double v : means) m += v;
+  m /= static_cast<double>(means.size());
+  for (double v : means) m2 += (v - m) * (v - m);
+  return std::sqrt(m2 / static_cast<double>(means.size() - 1) / static_cast<double>(means.size()));
+}
+
+struct Weights {
+  double highpass = 1.0, vertical = 1.0, delta_u = 1.0, delta_v = 1.0, variance = 1.0;
+};
+
+class JointCost final : public ceres::CostFunction {
+ public:
+  JointCost(Evaluator& eval, bool conditioned, const Weights& weights)
+      : eval_(eval), conditioned_(conditioned), w_(weights) {
+    const std::size_t m = eval.problem().size();
+    rate_ = eval.problem().rate_hz();
+    cutoff_ = eval.dt_cutoff();
+    window_ = FilterEdge(rate_, cutoff_);
+    for (std::size_t j = window_; j + window_ < m; j += kHighPassStride) hp_rows_.push_back(j);
+    if (!conditioned_) {
+      for (std::size_t j = 0; j < m; j += kVarianceStride) var_rows_.push_back(j);
+    }
+    set_num_residuals(
+        static_cast<int>(2 * hp_rows_.size() + 1 + (conditioned_ ? 2 : 2 * var_rows_.size())));
+    mutable_parameter_block_sizes()->push_back(kParameters);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    Vector5 x;
+    for (int k = 0; k < kParameters; ++k) x[static_cast<std::size_t>(k)] = parameters[0][k];
+    const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
+    eval_.Count();
+    if (!eval_.problem().Evaluate(FromArray(x), wind_, jac)) return false;
+    double* J = jac ? jacobians[0] : nullptr;
+    std::size_t row = 0;
+    const auto put = [&](double r, const double* d) {
+      residuals[row] = r;
+      if (J != nullptr) {
+        for (int k = 0; k < kParameters; ++k) J[row * kParameters + k] = d[k];
+      }
+      ++row;
+    };
+    // High-passed horizontal wind.
+    FilterForDeltaT(wind_.east, rate_, cutoff_, hp_e_);
+    FilterForDeltaT(wind_.north, rate_, cutoff_, hp_n_);
+    if (jac) {
+      for (int k = 0; k < kParameters; ++k) {
+        FilterForDeltaT(wind_.d_east[k], rate_, cutoff_, hp_de_[k]);
+        FilterForDeltaT(wind_.d_north[k], rate_, cutoff_, hp_dn_[k]);
+      }
+    }
+    double d[kParameters];
+    for (std::size_t j : hp_rows_) {
+      for (int c = 0; c < 2; ++c) {
+        const double r = (c == 0 ? hp_e_[j] : hp_n_[j]) * w_.highpass;
+        const bool ok = std::isfinite(r);
+        for (int k = 0; k < kParameters; ++k) {
+          d[k] = ok && jac ? (c == 0 ? hp_de_[k][j] : hp_dn_[k][j]) * w_.highpass : 0.0;
+        }
+        put(ok ? r : 0.0, d);
+      }
+    }
+    // Mean vertical wind.
+    {
+      double s = 0.0, ds[kParameters] = {};
+      std::size_t n = 0;
+      for (std::size_t j = 0; j < wind_.size(); ++j) {
+        if (!std::isfinite(wind_.up[j])) continue;
+        s += wind_.up[j];
+        if (jac) {
+          for (int k = 0; k < kParameters; ++k) ds[k] += wind_.d_up[k][j];
+        }
+        ++n;
+      }
+      const double inv = n > 0 ? w_.vertical / static_cast<double>(n) : 0.0;
+      for (double& v : ds) v *= inv;
+      put(s * inv, ds);
+    }
+    if (conditioned_) {
+      const Conditioning& c = eval_.conditioning();
+      double se[2] = {}, sn[2] = {}, dse[2][kParameters] = {}, dsn[2][kParameters] = {};
+      std::size_t n[2] = {};
+      for (std::size_t j = 0; j < wind_.size(); ++j) {
+        const std::uint8_t side = c.side[j];
+        if (side > 1 || !std::isfinite(wind_.east[j]) || !std::isfinite(wind_.north[j])) continue;
+        se[side] += wind_.east[j];
+        sn[side] += wind_.north[j];
+        if (jac) {
+          for (int k = 0; k < kParameters; ++k) {
+            dse[side][k] += wind_.d_east[k][j];
+            dsn[side][k] += wind_.d_north[k][j];
+          }
+        }
+        ++n[side];
+      }
+      const double a = n[1] > 0 ? 1.0 / static_cast<double>(n[1]) : 0.0;
+      const double b = n[0] > 0 ? 1.0 / static_cast<double>(n[0]) : 0.0;
+      double du[kParameters], dv[kParameters];
+      for (int k = 0; k < kParameters; ++k) {
+        du[k] = (dse[1][k] * a - dse[0][k] * b) * w_.delta_u;
+        dv[k] = (dsn[1][k] * a - dsn[0][k] * b) * w_.delta_v;
+      }
+      put((se[1] * a - se[0] * b) * w_.delta_u, du);
+      put((sn[1] * a - sn[0] * b) * w_.delta_v, dv);
+    } else {
+      for (int comp = 0; comp < 2; ++comp) {
+        const auto& v = comp == 0 ? wind_.east : wind_.north;
+        const auto& dv = comp == 0 ? wind_.d_east : wind_.d_north;
+        double mean = 0.0, dmean[kParameters] = {};
+        std::size_t n = 0;
+        for (std::size_t j : var_rows_) {
+          if (!std::isfinite(v[j])) continue;
+          mean += v[j];
+          if (jac) {
+            for (int k = 0; k < kParameters; ++k) dmean[k] += dv[k][j];
+          }
+          ++n;
+        }
+        const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
+        mean *= inv;
+        for (double& x : dmean) x *= inv;
+        for (std::size_t j : var_rows_) {
+          const bool ok = std::isfinite(v[j]);
+          for (int k = 0; k < kParameters; ++k) {
+            d[k] = ok && jac ? (dv[k][j] - dmean[k]) * w_.variance : 0.0;
+          }
+          put(ok ? (v[j] - mean) * w_.variance : 0.0, d);
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  Evaluator& eval_;
+  bool conditioned_;
+  Weights w_;
+  double rate_ = 200.0, cutoff_ = 1.0;
+  std::size_t window_ = 3;
+  std::vector<std::size_t> hp_rows_, var_rows_;
+  mutable SegmentWind wind_;
+  mutable std::vector<double> hp_e_, hp_n_;
+  mutable std::array<std::vector<double>, kParameters> hp_de_, hp_dn_;
+};
+
+// The noise of each residual group at x.
+Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
+  const BiasProblem& p = eval.problem();
+  SegmentWind w;
+  Weights out;
+  if (!p.Evaluate(FromArray(x), w)) return out;
+  const std::size_t window = FilterEdge(p.rate_hz(), eval.dt_cutoff());
+  std::vector<double> he, hn;
+  FilterForDeltaT(w.east, p.rate_hz(), eval.dt_cutoff(), he);
+  FilterForDeltaT(w.north, p.rate_hz(), eval.dt_cutoff(), hn);
+  double s2 = 0.0, lag = 0.0;
+  std::size_t n = 0;
+  for (std::size_t j = window + kHighPassStride; j + window < w.size(); j += kHighPassStride) {
+    const double a = he[j], b = hn[j], pa = he[j - kHighPassStride], pb = hn[j - kHighPassStride];
+    if (!std::isfinite(a + b + pa + pb)) continue;
+    s2 += a * a + b * b;
+    lag += a * pa + b * pb;
+    ++n;
+  }
+  if (n > 10 && s2 > 0.0) {
+    const double rho = std::clamp(lag / s2, 0.0, 0.99);
+    const double inflation = (1.0 + rho) / (1.0 - rho);
+    out.highpass = 1.0 / std::sqrt(s2 / (2.0 * static_cast<double>(n)) * inflation);
+  }
+  const auto batch = static_cast<std::size_t>(kBatchSeconds * p.rate_hz());
+  const auto inverse = [](double se) { return std::isfinite(se) && se > 1e-6 ? 1.0 / se : 1e6; };
+  out.vertical = inverse(BatchStandardError(w.up, nullptr, 0, batch));
+  if (conditioned) {
+    const auto& side = eval.conditioning().side;
+    const auto pooled = [&](const std::vector<double>& v) {
+      const double a = BatchStandardError(v, &side, 1, batch);
+      const double b = BatchStandardError(v, &side, 0, batch);
+      return std::sqrt(a * a + b * b);
+    };
+    out.delta_u = inverse(pooled(w.east));
+    out.delta_v = inverse(pooled(w.north));
+  } else {
+    const double v = VarianceObjective(w);
+    out.variance = std::isfinite(v) && v > 0.0 ? 1.0 / std::sqrt(v) : 1.0;
+  }
+  return out;
+}
+
+}  // namespace
+
+Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrectionSummary& out) {
+  const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
+  StageReport stage;
+  stage.name = "joint";
+  stage.objective = conditioned ? "high-passed variance + <W> + Eqs. 12-13 (least squares)"
+                                : "high-passed variance + <W> + Eq. 15 (least squares)";
+  const int start = eval.evaluations();
+  std::array<double, kParameters> y = x;
+  ceres::Solver::Summary summary;
+  std::unique_ptr<ceres::Problem> problem;
+  for (int pass = 0; pass < 2; ++pass) {
+    const Weights weights = NoiseWeights(eval, y, conditioned);
+    problem = std::make_unique<ceres::Problem>();
+    problem->AddResidualBlock(new JointCost(eval, conditioned, weights), nullptr, y.data());
+    for (int k = 0; k < kParameters; ++k) {
+      problem->SetParameterLowerBound(y.data(), k, bounds.lower[static_cast<std::size_t>(k)]);
+      problem->SetParameterUpperBound(y.data(), k, bounds.upper[static_cast<std::size_t>(k)]);
+    }
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-12;
+    options.parameter_tolerance = 1e-10;
+    options.num_threads = 1;
+    ceres::Solve(options, problem.get(), &summary);
+    if (pass == 0) stage.before = summary.initial_cost;
+    if (!summary.IsSolutionUsable()) {
+      return MakeError(ErrorCode::kNumerical,
+                       "bias (joint): Ceres found no usable solution: " + summary.message);
+    }
+  }
+  stage.after = summary.final_cost;
+  if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    out.warnings.push_back("joint: Ceres stopped at its iteration limit (" + summary.message + ")");
+  }
+  for (int k = 0; k < kParameters; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const double margin = 1e-3 * (bounds.upper[i] - bounds.lower[i]);
+    if (y[i] <= bounds.lower[i] + margin || y[i] >= bounds.upper[i] - margin) {
+      out.warnings.push_back(std::string("joint: ") + ParameterName(k) + " ended at its bound (" +
+                             std::to_string(y[i]) + ")");
+    }
+  }
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  co.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{y.data(), y.data()}};
+  if (covariance.Compute(blocks, problem.get())) {
+    double c[kParameters * kParameters];
+    covariance.GetCovarianceBlock(y.data(), y.data(), c);
+    std::array<double, kParameters> sigma{};
+    for (int a = 0; a < kParameters; ++a) {
+      for (int b = 0; b < kParameters; ++b) {
+        out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
+            c[a * kParameters + b];
+      }
+      sigma[static_cast<std::size_t>(a)] = std::sqrt(std::max(0.0, c[a * kParameters + a]));
+    }
+    out.sigma = sigma;
+  } else {
+    out.warnings.push_back("joint: the covariance could not be computed (rank-deficient)");
+  }
+  x = y;
+  stage.evaluations = eval.evaluations() - start;
+  out.stages.push_back(stage);
+  return {};
+}
+
+}  // namespace probecal::bias::detail

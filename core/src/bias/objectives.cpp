@@ -1,0 +1,226 @@
+// The objectives of the bias correction (objectives.hpp).
+#include "probecal/core/bias/objectives.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace probecal::bias {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMinComponent = 1.0;  // m/s: slower components say nothing about the side
+constexpr double kMotionBandHz = 5.0;  // the aircraft's own motion lives below this
+
+// Centred boxcar mean over the valid samples of `window` samples; NaN where none is valid.
+void Boxcar(std::span<const double> x, std::size_t window, std::vector<double>& out) {
+  const std::size_t n = x.size();
+  out.assign(n, kNaN);
+  const std::size_t half = window / 2;
+  double sum = 0.0;
+  std::size_t count = 0;
+  std::size_t lo = 0, hi = 0;  // the window [lo, hi)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t want_hi = std::min(n, i + half + 1);
+    const std::size_t want_lo = i > half ? i - half : 0;
+    for (; hi < want_hi; ++hi) {
+      if (std::isfinite(x[hi])) {
+        sum += x[hi];
+        ++count;
+      }
+    }
+    for (; lo < want_lo; ++lo) {
+      if (std::isfinite(x[lo])) {
+        sum -= x[lo];
+        --count;
+      }
+    }
+    if (count > 0) out[i] = sum / static_cast<double>(count);
+  }
+}
+
+}  // namespace
+
+Conditioning ChooseConditioning(std::span<const double> aircraft_east,
+                                std::span<const double> aircraft_north) {
+  Conditioning best;
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::span<const double> v = axis == 0 ? aircraft_east : aircraft_north;
+    Conditioning c;
+    c.axis = axis == 0 ? "east" : "north";
+    c.side.resize(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!(std::abs(v[i]) >= kMinComponent)) {
+        c.side[i] = 2;
+      } else if (v[i] > 0.0) {
+        c.side[i] = 1;
+        ++c.positive;
+      } else {
+        c.side[i] = 0;
+        ++c.negative;
+      }
+    }
+    if (axis == 0 || std::min(c.positive, c.negative) > std::min(best.positive, best.negative)) {
+      best = std::move(c);
+    }
+  }
+  return best;
+}
+
+ConditionedMeans ConditionedObjective(const SegmentWind& wind, const Conditioning& c) {
+  double su[2] = {0.0, 0.0}, sv[2] = {0.0, 0.0};
+  std::size_t n[2] = {0, 0};
+  const std::size_t m = std::min(wind.size(), c.side.size());
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::uint8_t s = c.side[i];
+    if (s > 1 || !std::isfinite(wind.east[i]) || !std::isfinite(wind.north[i])) continue;
+    su[s] += wind.east[i];
+    sv[s] += wind.north[i];
+    ++n[s];
+  }
+  ConditionedMeans out;
+  if (n[0] == 0 || n[1] == 0) return {kNaN, kNaN};
+  out.delta_u = su[1] / static_cast<double>(n[1]) - su[0] / static_cast<double>(n[0]);
+  out.delta_v = sv[1] / static_cast<double>(n[1]) - sv[0] / static_cast<double>(n[0]);
+  return out;
+}
+
+double VarianceObjective(const SegmentWind& wind) {
+  double s[2] = {0.0, 0.0}, s2[2] = {0.0, 0.0};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < wind.size(); ++i) {
+    if (!std::isfinite(wind.east[i]) || !std::isfinite(wind.north[i])) continue;
+    s[0] += wind.east[i];
+    s[1] += wind.north[i];
+    s2[0] += wind.east[i] * wind.east[i];
+    s2[1] += wind.north[i] * wind.north[i];
+    ++n;
+  }
+  if (n < 2) return kNaN;
+  const double k = static_cast<double>(n);
+  return (s2[0] - s[0] * s[0] / k + s2[1] - s[1] * s[1] / k) / k;
+}
+
+double MeanVertical(const SegmentWind& wind) {
+  double s = 0.0;
+  std::size_t n = 0;
+  for (double w : wind.up) {
+    if (!std::isfinite(w)) continue;
+    s += w;
+    ++n;
+  }
+  return n > 0 ? s / static_cast<double>(n) : kNaN;
+}
+
+std::size_t HighPassWindow(double rate_hz, double cutoff_hz) {
+  // A triangular mean of two boxcars of L samples halves the power at about 0.32 fs / L.
+  const double l = 0.32 * rate_hz / cutoff_hz;
+  return std::max<std::size_t>(3, static_cast<std::size_t>(std::lround(l)) | 1U);
+}
+
+void HighPass(std::span<const double> x, std::size_t window, std::vector<double>& out) {
+  std::vector<double> once, twice;
+  Boxcar(x, window, once);
+  Boxcar(once, window, twice);
+  out.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out[i] = x[i] - twice[i];
+}
+
+void FilterForDeltaT(std::span<const double> x, double rate_hz, double cutoff_hz,
+                     std::vector<double>& out) {
+  if (cutoff_hz > 0.0) {
+    HighPass(x, HighPassWindow(rate_hz, cutoff_hz), out);
+    return;
+  }
+  double s = 0.0;
+  std::size_t n = 0;
+  for (double v : x) {
+    if (std::isfinite(v)) {
+      s += v;
+      ++n;
+    }
+  }
+  const double mean = n > 0 ? s / static_cast<double>(n) : kNaN;
+  out.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out[i] = x[i] - mean;
+}
+
+std::size_t FilterEdge(double rate_hz, double cutoff_hz) {
+  return cutoff_hz > 0.0 ? HighPassWindow(rate_hz, cutoff_hz) : 0;
+}
+
+CutoffChoice ChooseDeltaTCutoff(const SegmentWind& at, const SegmentWind& minus,
+                                const SegmentWind& plus, double h_s, double rate_hz,
+                                std::span<const double> candidates) {
+  CutoffChoice best{0.0, std::numeric_limits<double>::infinity()};
+  HighPassScratch scratch;
+  std::vector<double> re, rn, pe, pn, me, mn;
+  for (double c : candidates) {
+    const double o_minus = HighPassVariance(minus, rate_hz, c, scratch);
+    const double o_plus = HighPassVariance(plus, rate_hz, c, scratch);
+    const double o = HighPassVariance(at, rate_hz, c, scratch);
+    const double curvature = (o_plus + o_minus - 2.0 * o) / (h_s * h_s);
+    if (!(curvature > 0.0) || !std::isfinite(o)) continue;
+    // The residual at the predicted minimum (the quadratic through the three points): far from
+    // it the residual is mostly the dt error itself, slow and correlated, which would condemn
+    // the filter that sees dt best.
+    const double shift = -(o_plus - o_minus) / (2.0 * h_s) / curvature;
+    FilterForDeltaT(at.east, rate_hz, c, re);
+    FilterForDeltaT(at.north, rate_hz, c, rn);
+    FilterForDeltaT(plus.east, rate_hz, c, pe);
+    FilterForDeltaT(plus.north, rate_hz, c, pn);
+    FilterForDeltaT(minus.east, rate_hz, c, me);
+    FilterForDeltaT(minus.north, rate_hz, c, mn);
+    const double k = shift / (2.0 * h_s);
+    const std::size_t edge = FilterEdge(rate_hz, c);
+    double r2 = 0.0, lag = 0.0, prev_e = 0.0, prev_n = 0.0;
+    std::size_t n = 0;
+    bool have_prev = false;
+    for (std::size_t i = edge; i + edge < at.size(); ++i) {
+      const double e = re[i] + k * (pe[i] - me[i]);
+      const double nn = rn[i] + k * (pn[i] - mn[i]);
+      if (!std::isfinite(e + nn)) {
+        have_prev = false;
+        continue;
+      }
+      r2 += e * e + nn * nn;
+      if (have_prev) lag += e * prev_e + nn * prev_n;
+      prev_e = e;
+      prev_n = nn;
+      have_prev = true;
+      ++n;
+    }
+    if (n < 100 || !(r2 > 0.0)) continue;
+    const double rho = std::clamp(lag / r2, 0.0, 0.9999);
+    const double effective = static_cast<double>(n) * (1.0 - rho) / (1.0 + rho);
+    // O(dt) = <(r + j d)^2>: curvature = 2 <j^2>, and least squares gives
+    // var(d) = sigma_r^2 / (N_eff <j^2>) = 2 <r^2> / (N_eff curvature).
+    const double sigma = std::sqrt(2.0 * r2 / static_cast<double>(n) / (effective * curvature));
+    if (sigma < best.predicted_sigma_s) best = {c, sigma};
+  }
+  return best;
+}
+
+double HighPassVariance(const SegmentWind& wind, double rate_hz, double cutoff_hz,
+                        HighPassScratch& scratch) {
+  const std::size_t window = FilterEdge(rate_hz, cutoff_hz);
+  FilterForDeltaT(wind.east, rate_hz, cutoff_hz, scratch.east);
+  FilterForDeltaT(wind.north, rate_hz, cutoff_hz, scratch.north);
+  double s[2] = {0.0, 0.0}, s2[2] = {0.0, 0.0};
+  std::size_t n = 0;
+  for (std::size_t i = window; i + window < wind.size(); ++i) {
+    const double e = scratch.east[i], nn = scratch.north[i];
+    if (!std::isfinite(e) || !std::isfinite(nn)) continue;
+    s[0] += e;
+    s[1] += nn;
+    s2[0] += e * e;
+    s2[1] += nn * nn;
+    ++n;
+  }
+  if (n < 2) return kNaN;
+  const double k = static_cast<double>(n);
+  return (s2[0] - s[0] * s[0] / k + s2[1] - s[1] * s[1] / k) / k;
+}
+
+}  // namespace probecal::bias

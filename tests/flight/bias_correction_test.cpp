@@ -1,0 +1,129 @@
+// Issue 6 acceptance 1, 2 and 6 on a laminar orbit with paper 000's biases (sensor noise on):
+// the staged (default) and the joint method recover dtheta and dgamma within 0.15 deg, zeta
+// within 0.2 %, dt within 5 ms and dphi within twice its reported standard deviation, and the
+// corrected wind is within 0.1 m/s RMSE of the truth; the paper's literal order is run and its
+// result recorded; bad segments and options are errors.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "bias_test_flight.hpp"
+#include "probecal/core/bias/bias_correction.hpp"
+
+namespace probecal::bias {
+namespace {
+
+const bias_test::BiasedFlight& Orbit() {
+  static const bias_test::BiasedFlight f =
+      bias_test::SimulateAligned(bias_test::LaminarOrbit(330.0, 21), "laminar");
+  return f;
+}
+
+double WindRmse(const bias_test::BiasedFlight& f, const BiasParameters& b) {
+  auto wind = flight::ComputeFlightWind(f.config, f.aligned, f.calibration, b);
+  EXPECT_TRUE(wind) << wind.error().ToString();
+  if (!wind) return 1e9;
+  auto cmp = flight::CompareWithTruth(wind->wind, f.aligned, f.truth, 8.0);
+  EXPECT_TRUE(cmp) << cmp.error().ToString();
+  if (!cmp) return 1e9;
+  return std::max({cmp->east.rmse, cmp->north.rmse, cmp->up.rmse});
+}
+
+void Print(const char* what, const BiasCorrectionSummary& s, double rmse) {
+  const auto& p = s.parameters;
+  std::printf(
+      "%s: dtheta %.3f dphi %.3f dgamma %.3f zeta %.5f dt %.4f | objective %.4g -> %.4g, "
+      "|<W>| %.3f -> %.3f, %d evaluations, %.2f s, wind RMSE %.3f m/s\n",
+      what, p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg, p.zeta, p.delta_t_s,
+      s.objective_before, s.objective_after, s.mean_w_before, s.mean_w_after, s.iterations,
+      s.elapsed_s, rmse);
+  if (s.sigma) {
+    std::printf("  sigma: %.3f %.3f %.3f %.5f %.4f\n", (*s.sigma)[0], (*s.sigma)[1], (*s.sigma)[2],
+                (*s.sigma)[3], (*s.sigma)[4]);
+  }
+  for (const auto& st : s.stages) {
+    std::printf("  stage %-20s %-45s %4d evaluations: %.5g -> %.5g\n", st.name.c_str(),
+                st.objective.c_str(), st.evaluations, st.before, st.after);
+  }
+  for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
+  for (const auto& n : s.notes) std::printf("  note: %s\n", n.c_str());
+}
+
+void ExpectRecovered(const BiasCorrectionSummary& s, const sim::BiasOptions& truth) {
+  const auto& p = s.parameters;
+  EXPECT_NEAR(p.delta_theta_deg, truth.dtheta_deg, 0.15);
+  EXPECT_NEAR(p.delta_gamma_deg, truth.dgamma_deg, 0.15);
+  EXPECT_NEAR(p.zeta, truth.zeta, 0.002 * truth.zeta);
+  EXPECT_NEAR(p.delta_t_s, truth.dt_s, 0.005);
+}
+
+TEST(BiasCorrection, StagedRecoversPaperBiasesOnALaminarOrbit) {
+  const auto& f = Orbit();
+  ASSERT_TRUE(f.ok);
+  BiasCorrectionOptions o;
+  auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
+  ASSERT_TRUE(s) << s.error().ToString();
+  const double before = WindRmse(f, {});
+  const double after = WindRmse(f, s->parameters);
+  Print("staged", *s, after);
+  ExpectRecovered(*s, f.truth.biases);
+  EXPECT_LE(after, 0.1);
+  EXPECT_GT(before, 5.0 * after);
+  EXPECT_LT(s->objective_after, 0.01 * s->objective_before);
+  EXPECT_EQ(s->method, "staged");
+  EXPECT_FALSE(s->segment.reason.empty());
+  EXPECT_GE(s->segment.direction_changes, 4);
+}
+
+TEST(BiasCorrection, JointAgreesAndReportsUncertaintiesThatCoverTheErrors) {
+  const auto& f = Orbit();
+  ASSERT_TRUE(f.ok);
+  BiasCorrectionOptions o;
+  o.method = BiasMethod::kJoint;
+  auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
+  ASSERT_TRUE(s) << s.error().ToString();
+  const double after = WindRmse(f, s->parameters);
+  Print("joint", *s, after);
+  ExpectRecovered(*s, f.truth.biases);
+  EXPECT_LE(after, 0.1);
+  ASSERT_TRUE(s->sigma.has_value());
+  EXPECT_LE(std::abs(s->parameters.delta_phi_deg - f.truth.biases.dphi_deg),
+            2.0 * (*s->sigma)[kDeltaPhi] + 0.05);
+  for (double sd : *s->sigma) EXPECT_GT(sd, 0.0);
+}
+
+TEST(BiasCorrection, PaperLiteralOrderIsRunAndRecorded) {
+  // Issue 6 acceptance 2: the literal order may run away in dt (it did in the NumPy study);
+  // the test records what it finds rather than requiring success.
+  const auto& f = Orbit();
+  ASSERT_TRUE(f.ok);
+  BiasCorrectionOptions o;
+  o.method = BiasMethod::kPaperLiteral;
+  auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
+  ASSERT_TRUE(s) << s.error().ToString();
+  Print("paper order", *s, WindRmse(f, s->parameters));
+  EXPECT_EQ(s->stages.size(), 6u);
+}
+
+TEST(BiasCorrection, BadSegmentsAndOptionsAreErrors) {
+  const auto& f = Orbit();
+  ASSERT_TRUE(f.ok);
+  BiasCorrectionOptions o;
+  o.segment_s = std::array<double, 2>{100.0, 130.0};
+  auto short_segment = EstimateBiases(f.config, f.aligned, f.calibration, o);
+  ASSERT_FALSE(short_segment);
+  EXPECT_NE(short_segment.error().message.find("shorter"), std::string::npos);
+  o.segment_s = std::array<double, 2>{5000.0, 6000.0};
+  EXPECT_FALSE(EstimateBiases(f.config, f.aligned, f.calibration, o));
+  BiasCorrectionOptions bad;
+  bad.zeta_min = 1.1;
+  EXPECT_FALSE(bad.Validate());
+  bad = {};
+  bad.max_phi_deg = 20.0;
+  EXPECT_FALSE(bad.Validate());
+  EXPECT_FALSE(ParseBiasMethod("simplex"));
+  EXPECT_TRUE(ParseBiasObjective("variance"));
+}
+
+}  // namespace
+}  // namespace probecal::bias
