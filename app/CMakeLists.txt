@@ -8,6 +8,8 @@ add_executable(probecal
   cmd_fit.cpp
   cmd_fit_store.cpp
   cmd_flight.cpp
+  cmd_flight_correct.cpp
+  flight_support.cpp
   cmd_log.cpp
   cmd_probe.cpp
   cmd_rig.cpp

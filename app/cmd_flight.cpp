@@ -12,6 +12,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "flight_support.hpp"
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/flight/flight_process.hpp"
@@ -24,45 +25,6 @@ namespace probecal::app {
 namespace {
 
 constexpr const char* kCommand = "flight process";
-
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-struct ResolvedCalibration {
-  calibration::CalibrationDocument document;
-  std::string probe_name, version, source;
-};
-
-Result<ResolvedCalibration> ResolveCalibration(const flight::FlightConfig& config,
-                                               const QCommandLineParser& parser) {
-  ResolvedCalibration r;
-  const flight::CalibrationSource& c = config.calibration;
-  if (!c.FromDatabase()) {
-    auto doc = calibration::ReadCalibrationFile(c.file);
-    if (!doc) return std::unexpected(doc.error());
-    r.document = std::move(*doc);
-    r.probe_name = r.document.calibration.probe.serial;
-    r.version = "file";
-    r.source = c.file.string();
-    return r;
-  }
-  auto store = c.database.empty() ? OpenStore(parser) : calibration::ProbeStore::Open(c.database);
-  if (!store) return std::unexpected(store.error());
-  auto probe = store->FindProbe(c.probe);
-  if (!probe) return std::unexpected(probe.error().At(config.source.string()));
-  std::optional<int> version;
-  if (c.version > 0) version = c.version;
-  auto record = store->GetCalibration(probe->id, version);
-  if (!record) return std::unexpected(record.error());
-  const std::string where =
-      store->path().string() + "#" + c.probe + "/v" + std::to_string(record->version);
-  auto doc = calibration::ParseCalibrationJson(record->document_json, where);
-  if (!doc) return std::unexpected(doc.error());
-  r.document = std::move(*doc);
-  r.probe_name = c.probe;
-  r.version = std::to_string(record->version);
-  r.source = "database:" + where;
-  return r;
-}
 
 nlohmann::json OffsetsJson(const flight::AlignedFlight& a) {
   nlohmann::json out = nlohmann::json::array();
@@ -210,9 +172,13 @@ int RunFlight(const QStringList& arguments) {
   const QString sub = arguments.size() > 1 ? arguments[1] : QString();
   QStringList rest = arguments.mid(1);
   if (sub == QStringLiteral("process")) return RunProcess(rest);
+  if (sub == QStringLiteral("correct")) return RunFlightCorrect(rest);
   std::fprintf(stderr,
                "usage: probecal flight process --config FLIGHT.json -o OUT.nc [--csv OUT.csv] "
-               "[--json]\n");
+               "[--json]\n"
+               "       probecal flight correct --config FLIGHT.json [--segment T0:T1|auto]\n"
+               "           [--method staged|joint|paper] [--objective conditioned|variance]\n"
+               "           [--json] [-o OUT.nc] [--csv OUT.csv]\n");
   return sub.isEmpty() || sub == QStringLiteral("--help") ? kExitOk : kExitBadInput;
 }
 

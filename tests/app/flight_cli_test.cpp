@@ -4,6 +4,7 @@
 // an error naming the file, with nothing half-written.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
@@ -45,6 +46,44 @@ TEST_F(Cli, SimulatedFlightProcessesToNetcdfWithTheCfNames) {
         ":probe_name = ", ":calibration_version = ", ":software_version = \"probecal"}) {
     EXPECT_NE(cdl.find(needle), std::string::npos) << needle;
   }
+}
+
+// Issue 6 as a user runs it: flight correct on a simulated orbit with paper 000's biases prints
+// one JSON object with the biases, the objective before and after, the segment and the timing,
+// writes the corrected wind, and is judged against the truth; a too short segment is an error.
+TEST_F(Cli, FlightCorrectReportsTheBiasesAndWritesTheCorrectedWind) {
+  const std::string scenario =
+      std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/orbit-laminar.json";
+  auto sim = Probecal("simulate-flight --scenario '" + scenario +
+                      "' --biases paper000 --duration 300 -o '" + Path("f") + "'");
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  auto run = Probecal("flight correct --config '" + Path("f/flight.json") + "' --json -o '" +
+                      Path("corrected.nc") + "'");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  for (const char* key :
+       {"delta_theta_deg", "delta_phi_deg", "delta_gamma_deg", "zeta", "delta_t_s",
+        "objective_before", "objective_after", "segment", "method", "iterations", "elapsed_s"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["method"], "staged");
+  EXPECT_LT(j["objective_after"].get<double>(), j["objective_before"].get<double>());
+  EXPECT_NEAR(j["delta_theta_deg"].get<double>(), -6.4, 0.3);
+  EXPECT_NEAR(j["zeta"].get<double>(), 1.07, 0.01);
+  ASSERT_TRUE(j.contains("truth"));
+  EXPECT_LT(j["truth"]["rmse_east_mps"].get<double>(), 0.2);
+  EXPECT_LT(j["truth"]["rmse_north_mps"].get<double>(), 0.2);
+  EXPECT_TRUE(std::filesystem::exists(Path("corrected.nc")));
+  auto joint =
+      Probecal("flight correct --config '" + Path("f/flight.json") + "' --method joint --json");
+  ASSERT_EQ(joint.code, 0) << joint.err;
+  EXPECT_TRUE(nlohmann::json::parse(joint.out).contains("sigma"));
+  auto short_segment =
+      Probecal("flight correct --config '" + Path("f/flight.json") + "' --segment 100:120");
+  EXPECT_NE(short_segment.code, 0);
+  EXPECT_NE(short_segment.err.find("shorter"), std::string::npos) << short_segment.err;
+  auto bad = Probecal("flight correct --config '" + Path("f/flight.json") + "' --method simplex");
+  EXPECT_NE(bad.code, 0);
 }
 
 TEST_F(Cli, FlightProcessNamesABrokenFileAndWritesNothing) {

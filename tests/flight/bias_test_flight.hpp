@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -29,7 +31,9 @@ inline BiasedFlight SimulateAligned(const sim::FlightSimulationOptions& options,
   auto flight = sim::SimulateFlight(options);
   EXPECT_TRUE(flight) << flight.error().ToString();
   if (!flight) return out;
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("bias-" + name);
+  // ctest runs every test in its own process, in parallel: one directory per process.
+  const auto dir = std::filesystem::path(testing::TempDir()) /
+                   ("bias-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   auto fit = calibration::WriteSyntheticFlightFiles(*flight, dir, {});
   EXPECT_TRUE(fit) << fit.error().ToString();

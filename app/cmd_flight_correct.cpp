@@ -1,0 +1,208 @@
+// probecal flight correct: FLIGHT.json -> aligned streams -> the in-flight bias correction of
+// paper 000 (bias/bias_correction.hpp) -> the corrected wind (NetCDF, CSV) and, with --json, one
+// object with the biases, the objective before and after, the segment, the method, the
+// evaluations and the time of the correction itself (and sigma for the joint method).
+#include <QCommandLineParser>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "cli_support.hpp"
+#include "flight_support.hpp"
+#include "probecal/core/bias/bias_correction.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/flight/flight_process.hpp"
+#include "probecal/core/flight/truth_check.hpp"
+#include "probecal/core/output/wind_csv.hpp"
+#include "probecal/core/output/wind_netcdf.hpp"
+#include "store_support.hpp"
+
+namespace probecal::app {
+namespace {
+
+constexpr const char* kCommand = "flight correct";
+
+Result<std::optional<std::array<double, 2>>> ParseSegment(const QString& text) {
+  if (text.isEmpty() || text == QStringLiteral("auto")) return std::nullopt;
+  const QStringList parts = text.split(QLatin1Char(':'));
+  bool a = false, b = false;
+  if (parts.size() == 2) {
+    const double t0 = parts[0].toDouble(&a), t1 = parts[1].toDouble(&b);
+    if (a && b) return std::array<double, 2>{t0, t1};
+  }
+  return MakeError(ErrorCode::kInvalidArgument,
+                   "--segment wants T0:T1 (seconds from the flight's first sample) or auto, not '" +
+                       text.toStdString() + "'");
+}
+
+nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
+  const auto& p = s.parameters;
+  nlohmann::json j = {{"delta_theta_deg", p.delta_theta_deg},
+                      {"delta_phi_deg", p.delta_phi_deg},
+                      {"delta_gamma_deg", p.delta_gamma_deg},
+                      {"zeta", p.zeta},
+                      {"delta_t_s", p.delta_t_s},
+                      {"objective", s.objective},
+                      {"objective_before", Num(s.objective_before)},
+                      {"objective_after", Num(s.objective_after)},
+                      {"mean_w_before_mps", Num(s.mean_w_before)},
+                      {"mean_w_after_mps", Num(s.mean_w_after)},
+                      {"conditioning_axis", s.conditioning_axis},
+                      {"segment",
+                       {{"t0_s", s.segment.t0_s},
+                        {"t1_s", s.segment.t1_s},
+                        {"reason", s.segment.reason},
+                        {"direction_changes", s.segment.direction_changes}}},
+                      {"method", s.method},
+                      {"iterations", s.iterations},
+                      {"elapsed_s", s.elapsed_s},
+                      {"warnings", s.warnings},
+                      {"notes", s.notes}};
+  if (s.sigma) {
+    const auto& sd = *s.sigma;
+    j["sigma"] = {{"delta_theta_deg", sd[bias::kDeltaTheta]},
+                  {"delta_phi_deg", sd[bias::kDeltaPhi]},
+                  {"delta_gamma_deg", sd[bias::kDeltaGamma]},
+                  {"zeta", sd[bias::kZeta]},
+                  {"delta_t_s", sd[bias::kDeltaT]}};
+  }
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& st : s.stages) {
+    stages.push_back({{"name", st.name},
+                      {"objective", st.objective},
+                      {"evaluations", st.evaluations},
+                      {"before", Num(st.before)},
+                      {"after", Num(st.after)}});
+  }
+  j["stages"] = stages;
+  return j;
+}
+
+}  // namespace
+
+int RunFlightCorrect(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral("In-flight bias correction (paper 000)."));
+  parser.addOption({QStringLiteral("config"), QStringLiteral("Flight configuration."),
+                    QStringLiteral("FLIGHT.json")});
+  parser.addOption({QStringLiteral("segment"),
+                    QStringLiteral("Calibration segment T0:T1 (s from the first sample) or auto."),
+                    QStringLiteral("T0:T1|auto"), QStringLiteral("auto")});
+  parser.addOption({QStringLiteral("method"), QStringLiteral("staged (default), joint or paper."),
+                    QStringLiteral("METHOD"), QStringLiteral("staged")});
+  parser.addOption({QStringLiteral("objective"),
+                    QStringLiteral("conditioned (Eq. 14, default) or variance (Eq. 15)."),
+                    QStringLiteral("OBJECTIVE"), QStringLiteral("conditioned")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("Corrected wind, NetCDF."),
+                    QStringLiteral("OUT.nc")});
+  parser.addOption(
+      {QStringLiteral("csv"), QStringLiteral("Corrected wind, CSV."), QStringLiteral("OUT.csv")});
+  parser.addOption({QStringLiteral("json"), QStringLiteral("Print a JSON report on stdout.")});
+  parser.addOption({QStringLiteral("progress"),
+                    QStringLiteral("Progress line on stderr even when it is not a terminal.")});
+  AddDbOption(parser);
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  const QString config_path = parser.value(QStringLiteral("config"));
+  if (config_path.isEmpty()) return FailUsage(kCommand, QStringLiteral("--config is required"));
+  bias::BiasCorrectionOptions options;
+  auto segment = ParseSegment(parser.value(QStringLiteral("segment")));
+  if (!segment) return Fail(kCommand, segment.error());
+  options.segment_s = *segment;
+  auto method = bias::ParseBiasMethod(parser.value(QStringLiteral("method")).toStdString());
+  if (!method) return Fail(kCommand, method.error());
+  options.method = *method;
+  auto objective =
+      bias::ParseBiasObjective(parser.value(QStringLiteral("objective")).toStdString());
+  if (!objective) return Fail(kCommand, objective.error());
+  options.objective = *objective;
+
+  auto config = flight::ReadFlightConfig(config_path.toStdString());
+  if (!config) return Fail(kCommand, config.error());
+  auto cal = ResolveCalibration(*config, parser);
+  if (!cal) return Fail(kCommand, cal.error());
+  const auto progress = StderrProgress(parser.isSet(QStringLiteral("progress")));
+  auto streams = flight::LoadFlightStreams(*config, progress);
+  if (!streams) return Fail(kCommand, streams.error());
+  auto aligned = flight::AlignFlight(*config, *streams, cal->document.calibration, progress);
+  if (!aligned) return Fail(kCommand, aligned.error());
+  auto summary =
+      bias::EstimateBiases(*config, *aligned, cal->document.calibration, options, progress);
+  if (!summary) return Fail(kCommand, summary.error().At(config_path.toStdString()));
+  auto corrected =
+      flight::ComputeFlightWind(*config, *aligned, cal->document.calibration, summary->parameters);
+  if (!corrected) return Fail(kCommand, corrected.error());
+
+  const QString out_path = parser.value(QStringLiteral("output"));
+  if (!out_path.isEmpty()) {
+    const auto& p = summary->parameters;
+    flight::WindProvenance prov;
+    prov.probe_name = cal->probe_name;
+    prov.calibration_version = cal->version;
+    prov.calibration_source = cal->source;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "bias correction (paper 000 %s): dtheta %.3f deg; dphi %.3f deg; dgamma %.3f "
+                  "deg; zeta %.5f; dt %.4f s",
+                  summary->method.c_str(), p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg,
+                  p.zeta, p.delta_t_s);
+    prov.corrections_applied = {"clock offsets (cross-correlation)", "anti-aliased resampling",
+                                text};
+    prov.software_version = "probecal " PROBECAL_VERSION;
+    prov.flight_id = config->flight_id;
+    prov.platform_name = config->platform_name;
+    prov.history = arguments.join(QLatin1Char(' ')).toStdString();
+    output::NetcdfWriteOptions nc;
+    nc.altitude_datum = output::AltitudeDatum::kEllipsoid;
+    if (auto ok = output::WriteWindNetcdf(out_path.toStdString(), corrected->wind, prov, nc); !ok) {
+      return Fail(kCommand, ok.error(), kExitFailure);
+    }
+    if (parser.isSet(QStringLiteral("csv"))) {
+      const std::string csv_path = parser.value(QStringLiteral("csv")).toStdString();
+      if (auto ok = WriteFileAtomically(csv_path, output::WriteWindCsv(corrected->wind, prov));
+          !ok) {
+        std::error_code ignored;
+        std::filesystem::remove(out_path.toStdString(), ignored);  // nothing half-written
+        return Fail(kCommand, ok.error().At(csv_path), kExitFailure);
+      }
+    }
+  }
+  if (parser.isSet(QStringLiteral("json"))) {
+    nlohmann::json j = SummaryJson(*summary);
+    j["config"] = config_path.toStdString();
+    if (!out_path.isEmpty()) j["output"] = out_path.toStdString();
+    if (!config->truth.empty()) {
+      auto bytes = ReadFileBytes(config->truth);
+      if (!bytes) return Fail(kCommand, bytes.error());
+      auto truth = sim::ReadTruthCsv(*bytes);
+      if (!truth) return Fail(kCommand, truth.error().At(config->truth.string()));
+      auto cmp = flight::CompareWithTruth(corrected->wind, *aligned, *truth, 8.0);
+      if (!cmp) return Fail(kCommand, cmp.error());
+      j["truth"] = {{"rmse_east_mps", cmp->east.rmse},
+                    {"rmse_north_mps", cmp->north.rmse},
+                    {"rmse_up_mps", cmp->up.rmse},
+                    {"injected",
+                     {{"delta_theta_deg", truth->biases.dtheta_deg},
+                      {"delta_phi_deg", truth->biases.dphi_deg},
+                      {"delta_gamma_deg", truth->biases.dgamma_deg},
+                      {"zeta", truth->biases.zeta},
+                      {"delta_t_s", truth->biases.dt_s}}}};
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    const auto& p = summary->parameters;
+    std::printf("flight %s: bias correction (%s, %s) on %.1f-%.1f s\n", config->flight_id.c_str(),
+                summary->method.c_str(), summary->objective.c_str(), summary->segment.t0_s,
+                summary->segment.t1_s);
+    std::printf("  dtheta %+.3f deg  dphi %+.3f deg  dgamma %+.3f deg  zeta %.5f  dt %+.4f s\n",
+                p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg, p.zeta, p.delta_t_s);
+    std::printf("  objective %.4g -> %.4g, |<W>| %.3f -> %.3f m/s, %d evaluations, %.2f s\n",
+                summary->objective_before, summary->objective_after, summary->mean_w_before,
+                summary->mean_w_after, summary->iterations, summary->elapsed_s);
+    for (const auto& w : summary->warnings) std::printf("  warning: %s\n", w.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace probecal::app
