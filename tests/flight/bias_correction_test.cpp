@@ -66,6 +66,7 @@ TEST(BiasCorrection, StagedRecoversPaperBiasesOnALaminarOrbit) {
   const double before = WindRmse(f, {});
   const double after = WindRmse(f, s->parameters);
   Print("staged", *s, after);
+  std::printf("uncorrected wind RMSE %.3f m/s\n", before);
   ExpectRecovered(*s, f.truth.biases);
   EXPECT_LE(after, 0.1);
   EXPECT_GT(before, 5.0 * after);
