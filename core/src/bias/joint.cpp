@@ -159,7 +159,7 @@ class JointCost final : public ceres::CostFunction {
         }
         const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
         mean *= inv;
-        for (double& x : dmean) x *= inv;
+        for (double& dm : dmean) dm *= inv;
         for (std::size_t j : var_rows_) {
           const bool ok = std::isfinite(v[j]);
           for (int k = 0; k < kParameters; ++k) {
