@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -17,8 +16,6 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/truth_check.hpp"
-#include "probecal/core/output/wind_csv.hpp"
-#include "probecal/core/output/wind_netcdf.hpp"
 #include "store_support.hpp"
 
 namespace probecal::app {
@@ -96,31 +93,13 @@ int RunProcess(const QStringList& arguments) {
                                        StderrProgress(parser.isSet(QStringLiteral("progress"))));
   if (!product) return Fail(kCommand, product.error());
 
-  flight::WindProvenance prov;
-  prov.probe_name = cal->probe_name;
-  prov.calibration_version = cal->version;
-  prov.calibration_source = cal->source;
-  prov.corrections_applied = {"clock offsets (cross-correlation)", "anti-aliased resampling"};
-  prov.software_version = "probecal " PROBECAL_VERSION;
-  prov.flight_id = config->flight_id;
-  prov.platform_name = config->platform_name;
-  prov.history = arguments.join(QLatin1Char(' ')).toStdString();
-  output::NetcdfWriteOptions nc;
-  nc.altitude_datum = output::AltitudeDatum::kEllipsoid;  // the INS altitude
+  const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments);
   const flight::WindSeries& wind = product->result.wind;
-  std::string csv;
-  if (parser.isSet(QStringLiteral("csv"))) csv = output::WriteWindCsv(wind, prov);
   const auto t1 = std::chrono::steady_clock::now();
-  if (auto ok = output::WriteWindNetcdf(out_path.toStdString(), wind, prov, nc); !ok) {
+  if (auto ok = WriteWindFiles(out_path.toStdString(),
+                               parser.value(QStringLiteral("csv")).toStdString(), wind, prov);
+      !ok) {
     return Fail(kCommand, ok.error(), kExitFailure);
-  }
-  if (!csv.empty()) {
-    const std::string csv_path = parser.value(QStringLiteral("csv")).toStdString();
-    if (auto ok = WriteFileAtomically(csv_path, csv); !ok) {
-      std::error_code ignored;
-      std::filesystem::remove(out_path.toStdString(), ignored);  // nothing half-written
-      return Fail(kCommand, ok.error().At(csv_path), kExitFailure);
-    }
   }
   const auto t2 = std::chrono::steady_clock::now();
   const auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };

@@ -5,7 +5,6 @@
 #include <QCommandLineParser>
 
 #include <cstdio>
-#include <filesystem>
 
 #include "cli_support.hpp"
 #include "flight_support.hpp"
@@ -13,8 +12,6 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/truth_check.hpp"
-#include "probecal/core/output/wind_csv.hpp"
-#include "probecal/core/output/wind_netcdf.hpp"
 #include "store_support.hpp"
 
 namespace probecal::app {
@@ -137,35 +134,18 @@ int RunFlightCorrect(const QStringList& arguments) {
   const QString out_path = parser.value(QStringLiteral("output"));
   if (!out_path.isEmpty()) {
     const auto& p = summary->parameters;
-    flight::WindProvenance prov;
-    prov.probe_name = cal->probe_name;
-    prov.calibration_version = cal->version;
-    prov.calibration_source = cal->source;
     char text[200];
     std::snprintf(text, sizeof text,
                   "bias correction (paper 000 %s): dtheta %.3f deg; dphi %.3f deg; dgamma %.3f "
                   "deg; zeta %.5f; dt %.4f s",
                   summary->method.c_str(), p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg,
                   p.zeta, p.delta_t_s);
-    prov.corrections_applied = {"clock offsets (cross-correlation)", "anti-aliased resampling",
-                                text};
-    prov.software_version = "probecal " PROBECAL_VERSION;
-    prov.flight_id = config->flight_id;
-    prov.platform_name = config->platform_name;
-    prov.history = arguments.join(QLatin1Char(' ')).toStdString();
-    output::NetcdfWriteOptions nc;
-    nc.altitude_datum = output::AltitudeDatum::kEllipsoid;
-    if (auto ok = output::WriteWindNetcdf(out_path.toStdString(), corrected->wind, prov, nc); !ok) {
+    const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, {text});
+    if (auto ok = WriteWindFiles(out_path.toStdString(),
+                                 parser.value(QStringLiteral("csv")).toStdString(), corrected->wind,
+                                 prov);
+        !ok) {
       return Fail(kCommand, ok.error(), kExitFailure);
-    }
-    if (parser.isSet(QStringLiteral("csv"))) {
-      const std::string csv_path = parser.value(QStringLiteral("csv")).toStdString();
-      if (auto ok = WriteFileAtomically(csv_path, output::WriteWindCsv(corrected->wind, prov));
-          !ok) {
-        std::error_code ignored;
-        std::filesystem::remove(out_path.toStdString(), ignored);  // nothing half-written
-        return Fail(kCommand, ok.error().At(csv_path), kExitFailure);
-      }
     }
   }
   if (parser.isSet(QStringLiteral("json"))) {

@@ -233,8 +233,9 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
   const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
   StageReport stage;
   stage.name = "joint";
-  stage.objective = conditioned ? "high-passed variance + <W> + Eqs. 12-13 (least squares)"
-                                : "high-passed variance + <W> + Eq. 15 (least squares)";
+  stage.objective = conditioned
+                        ? "high-passed variance + <W> + Eqs. 12-13 (least squares, reweighted)"
+                        : "high-passed variance + <W> + Eq. 15 (least squares, reweighted)";
   const int start = eval.evaluations();
   std::array<double, kParameters> y = x;
   ceres::Solver::Summary summary;
@@ -254,7 +255,8 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
     options.parameter_tolerance = 1e-10;
     options.num_threads = 1;
     ceres::Solve(options, problem.get(), &summary);
-    if (pass == 0) stage.before = summary.initial_cost;
+    // Costs of different weightings do not compare: the stage reports the last weighting's.
+    stage.before = summary.initial_cost;
     if (!summary.IsSolutionUsable()) {
       return MakeError(ErrorCode::kNumerical,
                        "bias (joint): Ceres found no usable solution: " + summary.message);

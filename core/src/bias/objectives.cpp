@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 namespace probecal::bias {
@@ -11,7 +10,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMinComponent = 1.0;  // m/s: slower components say nothing about the side
-constexpr double kMotionBandHz = 5.0;  // the aircraft's own motion lives below this
 
 // Centred boxcar mean over the valid samples of `window` samples; NaN where none is valid.
 void Boxcar(std::span<const double> x, std::size_t window, std::vector<double>& out) {
@@ -148,58 +146,6 @@ void FilterForDeltaT(std::span<const double> x, double rate_hz, double cutoff_hz
 
 std::size_t FilterEdge(double rate_hz, double cutoff_hz) {
   return cutoff_hz > 0.0 ? HighPassWindow(rate_hz, cutoff_hz) : 0;
-}
-
-CutoffChoice ChooseDeltaTCutoff(const SegmentWind& at, const SegmentWind& minus,
-                                const SegmentWind& plus, double h_s, double rate_hz,
-                                std::span<const double> candidates) {
-  CutoffChoice best{0.0, std::numeric_limits<double>::infinity()};
-  HighPassScratch scratch;
-  std::vector<double> re, rn, pe, pn, me, mn;
-  for (double c : candidates) {
-    const double o_minus = HighPassVariance(minus, rate_hz, c, scratch);
-    const double o_plus = HighPassVariance(plus, rate_hz, c, scratch);
-    const double o = HighPassVariance(at, rate_hz, c, scratch);
-    const double curvature = (o_plus + o_minus - 2.0 * o) / (h_s * h_s);
-    if (!(curvature > 0.0) || !std::isfinite(o)) continue;
-    // The residual at the predicted minimum (the quadratic through the three points): far from
-    // it the residual is mostly the dt error itself, slow and correlated, which would condemn
-    // the filter that sees dt best.
-    const double shift = -(o_plus - o_minus) / (2.0 * h_s) / curvature;
-    FilterForDeltaT(at.east, rate_hz, c, re);
-    FilterForDeltaT(at.north, rate_hz, c, rn);
-    FilterForDeltaT(plus.east, rate_hz, c, pe);
-    FilterForDeltaT(plus.north, rate_hz, c, pn);
-    FilterForDeltaT(minus.east, rate_hz, c, me);
-    FilterForDeltaT(minus.north, rate_hz, c, mn);
-    const double k = shift / (2.0 * h_s);
-    const std::size_t edge = FilterEdge(rate_hz, c);
-    double r2 = 0.0, lag = 0.0, prev_e = 0.0, prev_n = 0.0;
-    std::size_t n = 0;
-    bool have_prev = false;
-    for (std::size_t i = edge; i + edge < at.size(); ++i) {
-      const double e = re[i] + k * (pe[i] - me[i]);
-      const double nn = rn[i] + k * (pn[i] - mn[i]);
-      if (!std::isfinite(e + nn)) {
-        have_prev = false;
-        continue;
-      }
-      r2 += e * e + nn * nn;
-      if (have_prev) lag += e * prev_e + nn * prev_n;
-      prev_e = e;
-      prev_n = nn;
-      have_prev = true;
-      ++n;
-    }
-    if (n < 100 || !(r2 > 0.0)) continue;
-    const double rho = std::clamp(lag / r2, 0.0, 0.9999);
-    const double effective = static_cast<double>(n) * (1.0 - rho) / (1.0 + rho);
-    // O(dt) = <(r + j d)^2>: curvature = 2 <j^2>, and least squares gives
-    // var(d) = sigma_r^2 / (N_eff <j^2>) = 2 <r^2> / (N_eff curvature).
-    const double sigma = std::sqrt(2.0 * r2 / static_cast<double>(n) / (effective * curvature));
-    if (sigma < best.predicted_sigma_s) best = {c, sigma};
-  }
-  return best;
 }
 
 double HighPassVariance(const SegmentWind& wind, double rate_hz, double cutoff_hz,

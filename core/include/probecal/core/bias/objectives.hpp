@@ -59,19 +59,4 @@ void FilterForDeltaT(std::span<const double> x, double rate_hz, double cutoff_hz
 // The edge left out after FilterForDeltaT (one window; none for the mean).
 std::size_t FilterEdge(double rate_hz, double cutoff_hz);
 
-// The dt objective's cutoff among `candidates` (0: the plain variance, Eq. 15) with the smallest
-// predicted standard error of dt, from the curvature of each filtered objective between the
-// winds at dt - h, dt and dt + h, and the residual's effective sample size (its lag-one
-// correlation). Frequency aware: in laminar flow the aircraft's slow manoeuvres carry dt, in
-// turbulence only the fast motion does (slow gusts the airframe follows look like a time
-// shift). The curvature, unlike the power of d(wind)/d(dt), is blind to the derivative of the
-// sensor noise, which carries no information about dt.
-struct CutoffChoice {
-  double cutoff_hz = 0.0;
-  double predicted_sigma_s = 0.0;
-};
-CutoffChoice ChooseDeltaTCutoff(const SegmentWind& at, const SegmentWind& minus,
-                                const SegmentWind& plus, double h_s, double rate_hz,
-                                std::span<const double> candidates);
-
 }  // namespace probecal::bias
