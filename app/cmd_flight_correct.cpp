@@ -1,7 +1,8 @@
 // probecal flight correct: FLIGHT.json -> aligned streams -> the in-flight bias correction of
 // paper 000 (bias/bias_correction.hpp) -> the corrected wind (NetCDF, CSV) and, with --json, one
-// object with the biases, the objective before and after, the segment, the method, the
-// evaluations and the time of the correction itself (and sigma for the joint method).
+// object with the biases and their uncertainties (covariance, spread over disjoint parts, dt's
+// systematic part), the objective before and after, the orbit peak's drop, the segment, the
+// method, the evaluations and the time of the correction itself.
 #include <QCommandLineParser>
 
 #include <cstdio>
@@ -32,6 +33,14 @@ Result<std::optional<std::array<double, 2>>> ParseSegment(const QString& text) {
                        text.toStdString() + "'");
 }
 
+nlohmann::json ParametersJson(const std::array<double, bias::kParameters>& v) {
+  return {{"delta_theta_deg", Num(v[bias::kDeltaTheta])},
+          {"delta_phi_deg", Num(v[bias::kDeltaPhi])},
+          {"delta_gamma_deg", Num(v[bias::kDeltaGamma])},
+          {"zeta", Num(v[bias::kZeta])},
+          {"delta_t_s", Num(v[bias::kDeltaT])}};
+}
+
 nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
   const auto& p = s.parameters;
   nlohmann::json j = {{"delta_theta_deg", p.delta_theta_deg},
@@ -55,13 +64,23 @@ nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
                       {"elapsed_s", s.elapsed_s},
                       {"warnings", s.warnings},
                       {"notes", s.notes}};
-  if (s.sigma) {
-    const auto& sd = *s.sigma;
-    j["sigma"] = {{"delta_theta_deg", sd[bias::kDeltaTheta]},
-                  {"delta_phi_deg", sd[bias::kDeltaPhi]},
-                  {"delta_gamma_deg", sd[bias::kDeltaGamma]},
-                  {"zeta", sd[bias::kZeta]},
-                  {"delta_t_s", sd[bias::kDeltaT]}};
+  if (s.sigma) j["sigma"] = ParametersJson(*s.sigma);
+  if (s.sigma_segments) {
+    j["sigma_segments"] = ParametersJson(*s.sigma_segments);
+    nlohmann::json parts = nlohmann::json::array();
+    for (const auto& p : s.part_parameters) parts.push_back(ParametersJson(bias::ToArray(p)));
+    j["parts"] = parts;
+  }
+  j["delta_t_systematic_s"] = s.dt_systematic_s;
+  j["uncertainty"] = ParametersJson(bias::Uncertainty(s));
+  if (s.orbit_peak) {
+    const auto& o = *s.orbit_peak;
+    j["orbit_peak"] = {{"orbit_frequency_hz", o.orbit_frequency_hz},
+                       {"resolution_hz", o.resolution_hz},
+                       {"before_db", o.before_db},
+                       {"after_db", o.after_db},
+                       {"drop_db", o.drop_db},
+                       {"harmonic_drop_db", o.harmonic_drop_db}};
   }
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& st : s.stages) {
@@ -90,6 +109,11 @@ int RunFlightCorrect(const QStringList& arguments) {
   parser.addOption({QStringLiteral("objective"),
                     QStringLiteral("conditioned (Eq. 14, default) or variance (Eq. 15)."),
                     QStringLiteral("OBJECTIVE"), QStringLiteral("conditioned")});
+  parser.addOption(
+      {QStringLiteral("spread"),
+       QStringLiteral("Also correct N disjoint parts of the segment; their spread is a "
+                      "second uncertainty (0: off)."),
+       QStringLiteral("N"), QStringLiteral("3")});
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
                     QStringLiteral("Corrected wind, NetCDF."),
                     QStringLiteral("OUT.nc")});
@@ -114,6 +138,12 @@ int RunFlightCorrect(const QStringList& arguments) {
       bias::ParseBiasObjective(parser.value(QStringLiteral("objective")).toStdString());
   if (!objective) return Fail(kCommand, objective.error());
   options.objective = *objective;
+  bool spread_ok = false;
+  options.spread_parts = parser.value(QStringLiteral("spread")).toInt(&spread_ok);
+  if (!spread_ok || options.spread_parts < 0) {
+    return FailUsage(kCommand, QStringLiteral("--spread wants a count >= 0"));
+  }
+  if (auto ok = options.Validate(); !ok) return Fail(kCommand, ok.error());
 
   auto config = flight::ReadFlightConfig(config_path.toStdString());
   if (!config) return Fail(kCommand, config.error());
@@ -177,6 +207,15 @@ int RunFlightCorrect(const QStringList& arguments) {
                 summary->segment.t1_s);
     std::printf("  dtheta %+.3f deg  dphi %+.3f deg  dgamma %+.3f deg  zeta %.5f  dt %+.4f s\n",
                 p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg, p.zeta, p.delta_t_s);
+    const auto u = bias::Uncertainty(*summary);
+    std::printf("  +-     %.3f deg        %.3f deg         %.3f deg        %.5f     %.4f s\n",
+                u[bias::kDeltaTheta], u[bias::kDeltaPhi], u[bias::kDeltaGamma], u[bias::kZeta],
+                u[bias::kDeltaT]);
+    if (summary->orbit_peak) {
+      std::printf("  orbit %.4f Hz: wind speed peak %.1f -> %.1f dB (drop %.1f dB)\n",
+                  summary->orbit_peak->orbit_frequency_hz, summary->orbit_peak->before_db,
+                  summary->orbit_peak->after_db, summary->orbit_peak->drop_db);
+    }
     std::printf("  objective %.4g -> %.4g, |<W>| %.3f -> %.3f m/s, %d evaluations, %.2f s\n",
                 summary->objective_before, summary->objective_after, summary->mean_w_before,
                 summary->mean_w_after, summary->iterations, summary->elapsed_s);

@@ -10,4 +10,5 @@ probecal_add_gtest(probecal_bias_tests
   SOURCES
     bias_problem_test.cpp
     bias_correction_test.cpp
+    bias_scenarios_test.cpp
   LIBS probecal::calibration probecal::core)

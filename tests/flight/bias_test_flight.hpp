@@ -86,4 +86,45 @@ inline sim::FlightSimulationOptions LaminarOrbit(double duration_s, std::uint64_
   return o;
 }
 
+// Paper 000 Table 1, sUAS 2 at 10:10 MDT: the largest clock bias it reports for a profile.
+inline sim::BiasOptions TableOneBiases() { return {-3.9, 0.78, 1.3, 1.15, 2.6}; }
+
+// Turbulence of issue 6 acceptance 3: sigma 0.5 m/s, L 100 m; the airframe follows the gusts
+// slower than 1.5 s, which disturbs its attitude and ground track.
+inline sim::TurbulenceOptions IssueSixTurbulence() {
+  sim::TurbulenceOptions t;
+  t.enabled = true;
+  t.sigma_u_mps = t.sigma_v_mps = t.sigma_w_mps = 0.5;
+  t.uw_covariance_m2_s2 = -0.05;
+  t.integral_length_m = 100.0;
+  return t;
+}
+
+inline sim::FlightSimulationOptions TurbulentOrbit(double duration_s, std::uint64_t seed) {
+  auto o = LaminarOrbit(duration_s, seed);
+  o.wind.turbulence = IssueSixTurbulence();
+  return o;
+}
+
+// Orbits at three altitudes joined by climbs (paper 001's stepped profile), in turbulence.
+inline sim::FlightSimulationOptions SteppedTurbulent(std::uint64_t seed) {
+  auto o = LaminarOrbit(620.0, seed);
+  o.trajectory.kind = sim::TrajectoryKind::kSteppedOrbits;
+  o.trajectory.levels = {{40.0, 200.0}, {100.0, 200.0}, {160.0, 200.0}};
+  o.trajectory.climb_rate_mps = 2.0;
+  o.trajectory.airspeed_changes.clear();
+  o.wind.turbulence = IssueSixTurbulence();
+  o.biases = TableOneBiases();
+  return o;
+}
+
+// A racetrack with 1.2 km legs: a direction change every ~80 s (Eq. 15's case).
+inline sim::FlightSimulationOptions StraightLegs(std::uint64_t seed) {
+  auto o = LaminarOrbit(500.0, seed);
+  o.trajectory.kind = sim::TrajectoryKind::kRacetrack;
+  o.trajectory.leg_length_m = 1200.0;
+  o.trajectory.leg_heading_deg = 30.0;
+  return o;
+}
+
 }  // namespace probecal::bias_test

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "bias_internal.hpp"
 
@@ -20,32 +21,6 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
   char text[200];
   std::snprintf(text, sizeof text, format, a, b, c);
   return text;
-}
-
-// Sign changes of v (ignoring |v| < 1 m/s).
-int DirectionChanges(std::span<const double> v) {
-  int changes = 0, last = 0;
-  for (double x : v) {
-    if (!(std::abs(x) >= 1.0)) continue;
-    const int s = x > 0.0 ? 1 : -1;
-    if (last != 0 && s != last) ++changes;
-    last = s;
-  }
-  return changes;
-}
-
-int SegmentDirectionChanges(const flight::AlignedFlight& a, std::size_t begin, std::size_t end) {
-  const std::span<const double> e(a.ve.data() + begin, end - begin);
-  const std::span<const double> n(a.vn.data() + begin, end - begin);
-  const Conditioning c = ChooseConditioning(e, n);
-  return DirectionChanges(c.axis == "east" ? e : n);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace
@@ -101,6 +76,7 @@ Status BiasCorrectionOptions::Validate() const {
   if (max_evaluations_per_stage < 10) return bad("max_evaluations_per_stage >= 10");
   if (!(min_segment_s > 0.0)) return bad("min_segment_s must be > 0");
   if (min_direction_changes < 0) return bad("min_direction_changes >= 0");
+  if (spread_parts < 0 || spread_parts > 20) return bad("spread_parts in 0..20");
   if (segment_s && !((*segment_s)[0] >= 0.0 && (*segment_s)[1] > (*segment_s)[0] &&
                      std::isfinite((*segment_s)[1]))) {
     return bad("segment T0:T1 needs 0 <= T0 < T1");
@@ -108,87 +84,37 @@ Status BiasCorrectionOptions::Validate() const {
   return {};
 }
 
-Result<SegmentReport> ChooseSegment(const flight::AlignedFlight& a,
-                                    const BiasCorrectionOptions& o) {
-  const std::size_t n = a.size();
-  if (n < 2 || !(a.output_rate_hz > 0.0)) {
-    return MakeError(ErrorCode::kInvalidArgument, "bias: the aligned flight is empty");
+namespace {
+
+// The orbit frequency from the segment's heading and the drop of the wind speed's peak there.
+void MeasureOrbitPeak(const BiasProblem& problem, const Vector5& x, BiasCorrectionSummary& out) {
+  auto f = OrbitFrequencyFromHeading(problem.yaw_deg(), problem.rate_hz());
+  if (!f) {
+    out.notes.push_back("no orbit peak: " + f.error().message);
+    return;
   }
-  const double rate = a.output_rate_hz;
-  SegmentReport s;
-  if (o.segment_s) {
-    const double t_end = static_cast<double>(n - 1) / rate;
-    if ((*o.segment_s)[0] >= t_end) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       Format("bias: the segment starts at %.1f s, after the flight's end (%.1f s)",
-                              (*o.segment_s)[0], t_end));
-    }
-    s.begin = static_cast<std::size_t>(std::lround((*o.segment_s)[0] * rate));
-    s.end = std::min(n, static_cast<std::size_t>(std::lround((*o.segment_s)[1] * rate)));
-    s.reason = "given";
-  } else {
-    // Steady ground speed, not climbing or sinking fast: no take-off, landing or dash.
-    std::vector<double> gs(n);
-    for (std::size_t i = 0; i < n; ++i) gs[i] = std::hypot(a.vn[i], a.ve[i]);
-    std::vector<double> finite;
-    for (double g : gs) {
-      if (std::isfinite(g)) finite.push_back(g);
-    }
-    const double median = Median(finite);
-    if (!(median > 3.0)) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "bias: no segment in flight (median ground speed below 3 m/s); give "
-                       "--segment T0:T1");
-    }
-    const auto gap = static_cast<std::size_t>(2.0 * rate);
-    std::size_t best_begin = 0, best_end = 0, run_begin = 0, last_steady = 0;
-    bool in_run = false;
-    for (std::size_t i = 0; i <= n; ++i) {
-      const bool steady =
-          i < n && std::abs(gs[i] - median) <= 0.35 * median && std::abs(a.vd[i]) < 3.0;
-      if (steady) {
-        if (!in_run || i - last_steady > gap) run_begin = i;
-        in_run = true;
-        last_steady = i;
-      }
-      if (in_run && (i == n || (!steady && i - last_steady > gap))) {
-        if (last_steady + 1 - run_begin > best_end - best_begin) {
-          best_begin = run_begin;
-          best_end = last_steady + 1;
-        }
-        in_run = false;
-      }
-    }
-    const auto trim = static_cast<std::size_t>(5.0 * rate);
-    if (best_end > best_begin + 2 * trim) {
-      best_begin += trim;
-      best_end -= trim;
-    }
-    s.begin = best_begin;
-    s.end = best_end;
-    s.reason = Format(
-        "automatic: the longest stretch of steady ground speed (%.1f m/s +- 35 %%, "
-        "|vertical| < 3 m/s), 5 s trimmed at each end",
-        median);
+  SegmentWind before, after;
+  if (!problem.Evaluate({}, before) || !problem.Evaluate(FromArray(x), after)) return;
+  std::vector<double> sb(before.size()), sa(after.size());
+  for (std::size_t i = 0; i < sb.size(); ++i) {
+    sb[i] = std::hypot(before.east[i], before.north[i]);
+    sa[i] = std::hypot(after.east[i], after.north[i]);
   }
-  s.t0_s = static_cast<double>(s.begin) / rate;
-  s.t1_s = static_cast<double>(s.end) / rate;
-  if (s.end <= s.begin || s.t1_s - s.t0_s < o.min_segment_s) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     Format("bias: the segment %.1f-%.1f s is shorter than min_segment_s (%.0f s)",
-                            s.t0_s, s.t1_s, o.min_segment_s));
+  auto drop = MeasureOrbitPeakDrop(sb, sa, *f, problem.rate_hz());
+  if (!drop) {
+    out.notes.push_back("no orbit peak: " + drop.error().message);
+    return;
   }
-  s.direction_changes = SegmentDirectionChanges(a, s.begin, s.end);
-  return s;
+  out.orbit_peak = *drop;
 }
 
-Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
-                                             const flight::AlignedFlight& aligned,
-                                             const ProbeCalibration& calibration,
-                                             const BiasCorrectionOptions& o,
-                                             const ProgressCallback& progress) {
+// The correction on one segment; the orbit peak and the covariance at the result.
+Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
+                                           const flight::AlignedFlight& aligned,
+                                           const ProbeCalibration& calibration,
+                                           const BiasCorrectionOptions& o,
+                                           const ProgressCallback& progress) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (auto ok = o.Validate(); !ok) return std::unexpected(ok.error());
   auto segment = ChooseSegment(aligned, o);
   if (!segment) return std::unexpected(segment.error());
   auto problem = BiasProblem::Build(config, aligned, calibration, segment->begin, segment->end,
@@ -285,9 +211,11 @@ Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
   std::sort(out.warnings.begin(), out.warnings.end());
   out.warnings.erase(std::unique(out.warnings.begin(), out.warnings.end()), out.warnings.end());
   out.parameters = FromArray(x);
+  if (o.method != BiasMethod::kJoint) detail::CovarianceAt(eval, x, out);
   out.objective_after = eval(kind, x);
   out.mean_w_after = std::sqrt(eval(Kind::kMeanVertical, x));
   const double dt_cutoff = eval.dt_cutoff();
+  out.dt_systematic_s = eval.dt_systematic();
   eval.set_dt_cutoff(o.highpass_hz);
   out.highpass_variance_after = eval(Kind::kHighPass, x);
   out.notes.push_back(dt_cutoff > 0.0
@@ -295,7 +223,83 @@ Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
                           : std::string("dt from the horizontal variance (Eq. 15)"));
   out.iterations = eval.evaluations();
   out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  report(1.0, "bias correction done");
+  MeasureOrbitPeak(*problem, x, out);
+  return out;
+}
+
+}  // namespace
+
+std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s) {
+  std::array<double, kParameters> u;
+  u.fill(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    if (s.sigma) u[k] = (*s.sigma)[k];
+    if (s.sigma_segments && !(u[k] >= (*s.sigma_segments)[k])) u[k] = (*s.sigma_segments)[k];
+  }
+  u[kDeltaT] = std::hypot(u[kDeltaT], s.dt_systematic_s);
+  return u;
+}
+
+Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
+                                             const flight::AlignedFlight& aligned,
+                                             const ProbeCalibration& calibration,
+                                             const BiasCorrectionOptions& o,
+                                             const ProgressCallback& progress) {
+  if (auto ok = o.Validate(); !ok) return std::unexpected(ok.error());
+  const int parts = o.spread_parts > 1 ? o.spread_parts : 0;
+  const double share = 1.0 / (1.0 + parts);
+  const auto scaled = [&](double from) {
+    return ProgressCallback([&, from](double f, std::string_view what) {
+      return ReportProgress(progress, from + share * f, what);
+    });
+  };
+  auto out = EstimateOnce(config, aligned, calibration, o, scaled(0.0));
+  if (!out || parts == 0) {
+    if (out) ReportProgress(progress, 1.0, "bias correction done");
+    return out;
+  }
+  // The spread over disjoint parts of the same segment.
+  const double t0 = out->segment.t0_s, length = (out->segment.t1_s - t0) / parts;
+  if (length < o.min_segment_s) {
+    out->notes.push_back(
+        Format("no segment spread: %.0f parts of %.0f s are shorter than "
+               "min_segment_s",
+               static_cast<double>(parts), length));
+    return out;
+  }
+  BiasCorrectionOptions po = o;
+  po.spread_parts = 0;
+  std::array<double, kParameters> sum{}, sum2{};
+  for (int k = 0; k < parts; ++k) {
+    po.segment_s = std::array<double, 2>{t0 + k * length, t0 + (k + 1) * length};
+    auto part = EstimateOnce(config, aligned, calibration, po, scaled(share * (k + 1)));
+    if (!part) {
+      if (part.error().code == ErrorCode::kCancelled) return std::unexpected(part.error());
+      out->notes.push_back(Format("no segment spread: part %.0f-%.0f s failed: ",
+                                  (*po.segment_s)[0], (*po.segment_s)[1]) +
+                           part.error().message);
+      out->part_parameters.clear();
+      return out;
+    }
+    out->part_parameters.push_back(part->parameters);
+    const auto v = ToArray(part->parameters);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      sum[i] += v[i];
+      sum2[i] += v[i] * v[i];
+    }
+    out->iterations += part->iterations;
+    out->elapsed_s += part->elapsed_s;
+  }
+  std::array<double, kParameters> sd{};
+  for (std::size_t i = 0; i < sd.size(); ++i) {
+    const double mean = sum[i] / parts;
+    const double var = std::max(0.0, (sum2[i] - parts * mean * mean) / (parts - 1));
+    sd[i] = std::sqrt(var / parts);
+  }
+  out->sigma_segments = sd;
+  out->notes.push_back(Format("sigma_segments: the spread of %.0f disjoint parts of %.0f s",
+                              static_cast<double>(parts), length));
+  ReportProgress(progress, 1.0, "bias correction done");
   return out;
 }
 

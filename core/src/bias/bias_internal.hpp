@@ -31,6 +31,9 @@ class Evaluator {
   // The cutoff of Kind::kHighPass (0: the plain variance); starts at options.highpass_hz.
   void set_dt_cutoff(double hz) { dt_cutoff_hz_ = hz; }
   [[nodiscard]] double dt_cutoff() const { return dt_cutoff_hz_; }
+  // The dt stage's estimate of its systematic error (the filter's bias), seconds.
+  void set_dt_systematic(double s) { dt_systematic_s_ = s; }
+  [[nodiscard]] double dt_systematic() const { return dt_systematic_s_; }
   [[nodiscard]] const Conditioning& conditioning() const { return conditioning_; }
   [[nodiscard]] const BiasProblem& problem() const { return problem_; }
   [[nodiscard]] const BiasCorrectionOptions& options() const { return options_; }
@@ -43,6 +46,7 @@ class Evaluator {
   HighPassScratch scratch_;
   int evaluations_ = 0;
   double dt_cutoff_hz_ = 1.0;
+  double dt_systematic_s_ = 0.0;
 };
 
 struct Bounds {
@@ -70,5 +74,9 @@ const char* ParameterName(int k);
 // The joint least-squares solve from x (joint.cpp); fills the covariance, sigma, a stage and
 // warnings of `out`.
 Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrectionSummary& out);
+
+// The covariance and sigma of `out` from the joint least squares' Gauss-Newton Hessian at x
+// (any method's solution), weighted by the noise of its residuals there.
+void CovarianceAt(Evaluator& eval, const Vector5& x, BiasCorrectionSummary& out);
 
 }  // namespace probecal::bias::detail

@@ -1,9 +1,11 @@
 // The joint method (bias_correction.hpp): one weighted least-squares problem in Ceres over all
 // five biases. Residuals, each divided by its noise so the covariance (J^T J)^-1 means something:
-//   the high-passed horizontal wind at every other sample (dt; noise: its rms, inflated by its
-//     lag-one correlation), the mean vertical wind (dtheta; noise from batch means over 10 s),
-//   and the conditioned differences of Eqs. 12-13 (zeta, dphi, dgamma; batch means per side),
-//     or for Eq. 15 the horizontal wind about its mean at every 20th sample.
+//   the high-passed horizontal wind at every other sample, a function of dt alone (the other
+//     biases frozen at the start of each weighting pass; noise: its rms, inflated by its lag-one
+//     correlation), the mean vertical wind (dtheta; noise from batch means over 10 s),
+//   the conditioned differences of Eqs. 12-13 (zeta, dphi, dgamma; batch means per side),
+//     or for Eq. 15 the horizontal wind about its mean at every 20th sample,
+//   and a weak prior on dphi (0 +- half its bound), which the means barely see on an orbit.
 // Every residual is a linear filter of the wind, so the Jacobian is the same filter applied to
 // BiasProblem's exact derivatives. Weights are set at the starting point and once more at the
 // first solution; the covariance comes from ceres::Covariance (dense SVD, rank-safe).
@@ -50,8 +52,8 @@ struct Weights {
 
 class JointCost final : public ceres::CostFunction {
  public:
-  JointCost(Evaluator& eval, bool conditioned, const Weights& weights)
-      : eval_(eval), conditioned_(conditioned), w_(weights) {
+  JointCost(Evaluator& eval, bool conditioned, const Weights& weights, const Vector5& frozen)
+      : eval_(eval), conditioned_(conditioned), w_(weights), frozen_(frozen) {
     const std::size_t m = eval.problem().size();
     rate_ = eval.problem().rate_hz();
     cutoff_ = eval.dt_cutoff();
@@ -61,7 +63,7 @@ class JointCost final : public ceres::CostFunction {
       for (std::size_t j = 0; j < m; j += kVarianceStride) var_rows_.push_back(j);
     }
     set_num_residuals(
-        static_cast<int>(2 * hp_rows_.size() + 1 + (conditioned_ ? 2 : 2 * var_rows_.size())));
+        static_cast<int>(2 * hp_rows_.size() + 2 + (conditioned_ ? 2 : 2 * var_rows_.size())));
     mutable_parameter_block_sizes()->push_back(kParameters);
   }
 
@@ -70,8 +72,12 @@ class JointCost final : public ceres::CostFunction {
     Vector5 x;
     for (int k = 0; k < kParameters; ++k) x[static_cast<std::size_t>(k)] = parameters[0][k];
     const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
+    // The high-passed rows see dt alone (the other biases frozen): through them the flow's own
+    // fast variance would pull zeta and the angles towards a smaller measured turbulence.
+    Vector5 y = frozen_;
+    y[kDeltaT] = x[kDeltaT];
     eval_.Count();
-    if (!eval_.problem().Evaluate(FromArray(x), wind_, jac)) return false;
+    if (!eval_.problem().Evaluate(FromArray(y), wind_, jac)) return false;
     double* J = jac ? jacobians[0] : nullptr;
     std::size_t row = 0;
     const auto put = [&](double r, const double* d) {
@@ -85,10 +91,8 @@ class JointCost final : public ceres::CostFunction {
     FilterForDeltaT(wind_.east, rate_, cutoff_, hp_e_);
     FilterForDeltaT(wind_.north, rate_, cutoff_, hp_n_);
     if (jac) {
-      for (int k = 0; k < kParameters; ++k) {
-        FilterForDeltaT(wind_.d_east[k], rate_, cutoff_, hp_de_[k]);
-        FilterForDeltaT(wind_.d_north[k], rate_, cutoff_, hp_dn_[k]);
-      }
+      FilterForDeltaT(wind_.d_east[kDeltaT], rate_, cutoff_, hp_de_[kDeltaT]);
+      FilterForDeltaT(wind_.d_north[kDeltaT], rate_, cutoff_, hp_dn_[kDeltaT]);
     }
     double d[kParameters];
     for (std::size_t j : hp_rows_) {
@@ -96,11 +100,18 @@ class JointCost final : public ceres::CostFunction {
         const double r = (c == 0 ? hp_e_[j] : hp_n_[j]) * w_.highpass;
         const bool ok = std::isfinite(r);
         for (int k = 0; k < kParameters; ++k) {
-          d[k] = ok && jac ? (c == 0 ? hp_de_[k][j] : hp_dn_[k][j]) * w_.highpass : 0.0;
+          d[k] = ok && jac && k == kDeltaT ? (c == 0 ? hp_de_[k][j] : hp_dn_[k][j]) * w_.highpass
+                                           : 0.0;
         }
         put(ok ? r : 0.0, d);
       }
     }
+    // Roll: a weak prior (0 +- half its bound). On an orbit dphi acts on the horizontal means
+    // almost exactly like dgamma * alpha, so the means alone leave it free.
+    for (int k = 0; k < kParameters; ++k) d[k] = k == kDeltaPhi ? 1.0 / prior_phi_ : 0.0;
+    put(x[kDeltaPhi] / prior_phi_, d);
+    eval_.Count();
+    if (!eval_.problem().Evaluate(FromArray(x), wind_, jac)) return false;
     // Mean vertical wind.
     {
       double s = 0.0, ds[kParameters] = {};
@@ -176,6 +187,8 @@ class JointCost final : public ceres::CostFunction {
   Evaluator& eval_;
   bool conditioned_;
   Weights w_;
+  Vector5 frozen_;
+  double prior_phi_ = 0.5 * eval_.options().max_phi_deg;
   double rate_ = 200.0, cutoff_ = 1.0;
   std::size_t window_ = 3;
   std::vector<std::size_t> hp_rows_, var_rows_;
@@ -227,7 +240,43 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
   return out;
 }
 
+// The covariance of the weighted least squares at `parameters` (Gauss-Newton, (J^T J)^-1).
+void ComputeCovariance(ceres::Problem& problem, double* parameters, const char* who,
+                       BiasCorrectionSummary& out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  co.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{parameters, parameters}};
+  if (!covariance.Compute(blocks, &problem)) {
+    out.warnings.push_back(std::string(who) +
+                           ": the covariance could not be computed (rank-deficient)");
+    return;
+  }
+  double c[kParameters * kParameters];
+  covariance.GetCovarianceBlock(parameters, parameters, c);
+  std::array<double, kParameters> sigma{};
+  for (int a = 0; a < kParameters; ++a) {
+    for (int b = 0; b < kParameters; ++b) {
+      out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
+          c[a * kParameters + b];
+    }
+    sigma[static_cast<std::size_t>(a)] = std::sqrt(std::max(0.0, c[a * kParameters + a]));
+  }
+  out.sigma = sigma;
+}
+
 }  // namespace
+
+void CovarianceAt(Evaluator& eval, const Vector5& x, BiasCorrectionSummary& out) {
+  const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
+  std::array<double, kParameters> y = x;
+  ceres::Problem problem;
+  problem.AddResidualBlock(new JointCost(eval, conditioned, NoiseWeights(eval, y, conditioned), y),
+                           nullptr, y.data());
+  ComputeCovariance(problem, y.data(), "covariance", out);
+}
 
 Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrectionSummary& out) {
   const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
@@ -243,7 +292,7 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
   for (int pass = 0; pass < 2; ++pass) {
     const Weights weights = NoiseWeights(eval, y, conditioned);
     problem = std::make_unique<ceres::Problem>();
-    problem->AddResidualBlock(new JointCost(eval, conditioned, weights), nullptr, y.data());
+    problem->AddResidualBlock(new JointCost(eval, conditioned, weights, y), nullptr, y.data());
     for (int k = 0; k < kParameters; ++k) {
       problem->SetParameterLowerBound(y.data(), k, bounds.lower[static_cast<std::size_t>(k)]);
       problem->SetParameterUpperBound(y.data(), k, bounds.upper[static_cast<std::size_t>(k)]);
@@ -274,27 +323,7 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
                              std::to_string(y[i]) + ")");
     }
   }
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  co.min_reciprocal_condition_number = 1e-14;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{y.data(), y.data()}};
-  if (covariance.Compute(blocks, problem.get())) {
-    double c[kParameters * kParameters];
-    covariance.GetCovarianceBlock(y.data(), y.data(), c);
-    std::array<double, kParameters> sigma{};
-    for (int a = 0; a < kParameters; ++a) {
-      for (int b = 0; b < kParameters; ++b) {
-        out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
-            c[a * kParameters + b];
-      }
-      sigma[static_cast<std::size_t>(a)] = std::sqrt(std::max(0.0, c[a * kParameters + a]));
-    }
-    out.sigma = sigma;
-  } else {
-    out.warnings.push_back("joint: the covariance could not be computed (rank-deficient)");
-  }
+  ComputeCovariance(*problem, y.data(), "joint", out);
   x = y;
   stage.evaluations = eval.evaluations() - start;
   out.stages.push_back(stage);

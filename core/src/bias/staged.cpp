@@ -149,7 +149,11 @@ bool Evaluator::FilteredVariances(const Vector5& x, std::span<const double> cuto
 StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, double step_s,
                          std::vector<std::string>& warnings) {
   const BiasCorrectionOptions& o = eval.options();
-  const std::vector<double> cutoffs = {0.0, 0.02, 0.1, 0.3, o.highpass_hz};
+  std::vector<double> cutoffs;
+  for (double c : {0.0, 0.02, 0.1, 0.3, 1.0, 3.0}) {
+    if (c < o.highpass_hz) cutoffs.push_back(c);
+  }
+  cutoffs.push_back(o.highpass_hz);
   const std::size_t nc = cutoffs.size();
   StageReport report;
   report.name = "dt";
@@ -165,9 +169,12 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     y[kDeltaT] = grid[i];
     eval.FilteredVariances(y, cutoffs, &values[i * nc]);
   }
-  // Per filter: its grid minimum, the curvature there and the residual's correlation.
-  double best_sigma = std::numeric_limits<double>::infinity();
-  double best_cutoff = o.highpass_hz, best_dt = x[kDeltaT];
+  // Per filter: its grid minimum (refined by a parabola), the curvature there and the
+  // residual's correlation give a predicted standard error.
+  struct Candidate {
+    double cutoff = 0.0, dt = kNaN, sigma = kNaN;
+  };
+  std::vector<Candidate> found;
   SegmentWind at;
   std::vector<double> fe, fn;
   for (std::size_t c = 0; c < nc; ++c) {
@@ -181,8 +188,8 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
       }
     }
     if (k == 0) continue;
-    const double curvature =
-        (values[(k - 1) * nc + c] + values[(k + 1) * nc + c] - 2.0 * vmin) / (h * h);
+    const double vl = values[(k - 1) * nc + c], vr = values[(k + 1) * nc + c];
+    const double curvature = (vl + vr - 2.0 * vmin) / (h * h);
     if (!(curvature > 0.0)) continue;
     y[kDeltaT] = grid[k];
     eval.Count();
@@ -201,14 +208,51 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     if (n < 100 || !(r2 > 0.0)) continue;
     const double rho = std::clamp(lag / r2, 0.0, 0.9999);
     const double effective = static_cast<double>(n) * (1.0 - rho) / (1.0 + rho);
+    // A filter that passes only noise (nothing of the aircraft's motion at its frequencies) has
+    // a flat scan whose lowest point is anywhere: its minimum must stand out of the scan's
+    // median by far more than a variance estimate of N_eff samples scatters.
+    std::vector<double> column;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (std::isfinite(values[i * nc + c])) column.push_back(values[i * nc + c]);
+    }
+    std::nth_element(column.begin(), column.begin() + column.size() / 2, column.end());
+    const double depth = (column[column.size() / 2] - vmin) / vmin;
+    if (!(depth >= 10.0 * std::sqrt(2.0 / effective))) continue;
     // O(dt) = <(r + j d)^2>: curvature = 2 <j^2>; least squares: var(d) = 2 O / (N_eff curv).
-    const double sigma = std::sqrt(2.0 * vmin / (effective * curvature));
-    if (sigma < best_sigma) {
-      best_sigma = sigma;
-      best_cutoff = cutoffs[c];
-      best_dt = grid[k];
+    Candidate cand;
+    cand.cutoff = cutoffs[c];
+    cand.dt = grid[k] + 0.5 * h * (vl - vr) / (vl + vr - 2.0 * vmin);
+    cand.sigma = std::sqrt(2.0 * vmin / (effective * curvature));
+    found.push_back(cand);
+  }
+  // Bias-aware choice: the highest cutoff is the least biased by motion the airframe shares
+  // with the gusts; a lower one pays for its distance from it beyond twice the reference's own
+  // error. The reference's systematic error is estimated from its lower neighbour, as a bias
+  // falling with the square of the cutoff (an airframe lagging the gusts) would leave it.
+  double best_sigma = kNaN, best_cutoff = o.highpass_hz, best_dt = x[kDeltaT], systematic = 0.0;
+  if (!found.empty()) {
+    const Candidate& top = found.back();
+    double best_mse = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      const Candidate& f = found[c];
+      double bias = 0.0;
+      if (c + 1 < found.size()) {
+        bias = std::max(0.0, std::abs(f.dt - top.dt) - 2.0 * top.sigma);
+      } else if (c > 0 && found[c - 1].cutoff > 0.0) {
+        const double ratio = f.cutoff / found[c - 1].cutoff;
+        bias = std::abs(f.dt - found[c - 1].dt) / (ratio * ratio - 1.0);
+      }
+      const double mse = f.sigma * f.sigma + bias * bias;
+      if (mse < best_mse) {
+        best_mse = mse;
+        best_sigma = f.sigma;
+        best_cutoff = f.cutoff;
+        best_dt = std::clamp(f.dt, lo, hi);
+        systematic = bias;
+      }
     }
   }
+  eval.set_dt_systematic(systematic);
   eval.set_dt_cutoff(best_cutoff);
   x[kDeltaT] = best_dt;
   Bounds local = bounds;
@@ -223,14 +267,16 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     warnings.push_back("dt: the best dt is at the bound (" + std::to_string(x[kDeltaT]) +
                        " s); widen max_abs_dt_s");
   }
-  char text[120];
+  char text[160];
   if (best_cutoff > 0.0) {
     std::snprintf(text, sizeof text,
-                  "horizontal variance high-passed at %.2f Hz (predicted sigma %.1f ms)",
-                  best_cutoff, 1e3 * best_sigma);
+                  "horizontal variance high-passed at %.2f Hz (predicted sigma %.1f ms, "
+                  "systematic %.1f ms)",
+                  best_cutoff, 1e3 * best_sigma, 1e3 * systematic);
   } else {
-    std::snprintf(text, sizeof text, "horizontal variance, Eq. 15 (predicted sigma %.1f ms)",
-                  1e3 * best_sigma);
+    std::snprintf(text, sizeof text,
+                  "horizontal variance, Eq. 15 (predicted sigma %.1f ms, systematic %.1f ms)",
+                  1e3 * best_sigma, 1e3 * systematic);
   }
   report.objective = text;
   report.evaluations = eval.evaluations() - start;

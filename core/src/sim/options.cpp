@@ -234,7 +234,7 @@ Status BiasOptions::Validate() const {
   PROBECAL_SIM_CHECK(InRange("biases.dphi_deg", dphi_deg, -30.0, 30.0));
   PROBECAL_SIM_CHECK(InRange("biases.dgamma_deg", dgamma_deg, -30.0, 30.0));
   PROBECAL_SIM_CHECK(InRange("biases.zeta", zeta, 0.5, 2.0));
-  PROBECAL_SIM_CHECK(InRange("biases.dt_s", dt_s, -0.5, 0.5));
+  PROBECAL_SIM_CHECK(InRange("biases.dt_s", dt_s, -5.0, 5.0));
   return {};
 }
 

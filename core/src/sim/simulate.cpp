@@ -80,9 +80,10 @@ Status Integrate(const FlightSimulationOptions& o, const WindField& field, GridS
   const InsOptions& ins = o.sensors.ins;
   g.step_s = 1.0 / (ins.rate_hz * (1.0 + ins.clock.drift_ppm * 1e-6));
   g.rows = static_cast<std::size_t>(std::floor(o.duration_s / g.step_s + 1e-9)) + 1;
-  // The margin covers the largest time shift dt (0.5 s) whatever dt is, so the biases leave the
-  // trajectory (which starts at the first grid point) unchanged.
-  const double margin = 1.5;
+  // The margin covers a time shift dt of up to 0.5 s whatever dt is, so such biases leave the
+  // trajectory (which starts at the first grid point) unchanged; a larger dt (paper 000 Table 1
+  // has 2.9 s) widens it.
+  const double margin = 1.0 + std::max(0.5, std::abs(o.biases.dt_s));
   g.pad = static_cast<std::size_t>(std::ceil(margin / g.step_s)) + 3;
   const std::size_t n = g.rows + 2 * g.pad;
   for (auto* v : {&g.t,

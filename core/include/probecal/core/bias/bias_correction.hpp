@@ -5,7 +5,7 @@
 // Methods (issue 6; numbers of a NumPy study there):
 //   staged (default)  rounds of: dt by a scan over its whole range of the horizontal variance
 //                     through several filters at once (plain Eq. 15 up to high-passed at
-//                     ~1 Hz), keeping the filter with the smallest predicted error (in
+//                     3 Hz), keeping the filter with the smallest predicted error (in
 //                     turbulence the slow gusts the airframe follows bias the plain variance;
 //                     in laminar flow only the slow manoeuvres carry dt); dtheta on |<W>|
 //                     (Eq. 16); (zeta, dphi, dgamma) on Eq. 14 (or Eq. 15). NLopt's bounded
@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "probecal/core/bias/bias_problem.hpp"
+#include "probecal/core/bias/evidence.hpp"
 #include "probecal/core/progress.hpp"
 
 namespace probecal::bias {
@@ -47,12 +48,17 @@ struct BiasCorrectionOptions {
   double max_phi_deg = 3.0;
   double zeta_min = 0.8, zeta_max = 1.25;
   double max_abs_dt_s = 5.0;
-  double highpass_hz = 1.0;      // the dt objective's cutoff
+  // The highest cutoff the dt stage tries (it tries 0, 0.02, 0.1, 0.3, 1 and 3 Hz below it):
+  // in turbulence the airframe follows gusts up to ~1 Hz, and only faster motion is free of it.
+  double highpass_hz = 3.0;
   double dt_scan_step_s = 0.05;  // every dt stage scans the whole range first
   int rounds = 3;
   int max_evaluations_per_stage = 300;
   double min_segment_s = 60.0;
   int min_direction_changes = 4;  // sign changes of the conditioning velocity component
+  // > 1: the segment is also split into this many disjoint parts, each corrected on its own;
+  // the spread of their results is a second uncertainty (sigma_segments). 0 or 1: off.
+  int spread_parts = 0;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -73,8 +79,20 @@ struct SegmentReport {
 
 struct BiasCorrectionSummary {
   BiasParameters parameters;
-  std::optional<std::array<double, kParameters>> sigma;  // joint: standard deviations
+  // Standard deviations from the covariance of the joint least squares at the solution (every
+  // method; the residuals weighted by their noise), and the covariance itself.
+  std::optional<std::array<double, kParameters>> sigma;
   std::array<std::array<double, kParameters>, kParameters> covariance{};
+  // With spread_parts > 1: the results of the disjoint parts, and their standard deviation over
+  // sqrt(parts) (the spread of one part's estimate, scaled to the whole segment).
+  std::vector<BiasParameters> part_parameters;
+  std::optional<std::array<double, kParameters>> sigma_segments;
+  // The dt stage's systematic error: how far the chosen filter's dt may be biased by motion the
+  // airframe shares with the gusts (from its lower neighbour, a bias falling as 1/cutoff^2).
+  double dt_systematic_s = 0.0;
+  // The orbit frequency from the heading and the drop of the wind speed's peak there; empty
+  // (with a note) when the segment is not an orbit.
+  std::optional<OrbitPeakDrop> orbit_peak;
   std::string method, objective;
   std::string conditioning_axis;
   double objective_before = 0.0, objective_after = 0.0;  // the chosen objective (14 or 15)
@@ -87,6 +105,10 @@ struct BiasCorrectionSummary {
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
 };
+
+// Each parameter's reported uncertainty: the larger of sigma and sigma_segments (NaN if neither),
+// for dt combined in quadrature with dt_systematic_s.
+std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s);
 
 // The calibration segment: options.segment_s, or the longest stretch of steady ground speed
 // (no take-off, landing or loiter changes) with enough direction changes.

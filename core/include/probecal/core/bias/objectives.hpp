@@ -4,7 +4,7 @@
 //               segment best, reported)
 //   Eq. 15      delta = var(U) + var(V), for trajectories with few direction changes
 //   Eq. 16      <W>, minimised in magnitude (REFERENCE: the paper writes <W>)
-// and one of ours, for dt: the variance of the horizontal wind high-passed above ~1 Hz, where the
+// and one of ours, for dt: the variance of the horizontal wind high-passed above ~1-3 Hz, where the
 // aircraft's own motion dominates and the flow's variance is small (issue 6: the plain variance
 // is biased in dt when the airframe follows slow gusts). NaN samples are left out everywhere.
 #pragma once
