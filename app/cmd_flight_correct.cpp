@@ -68,7 +68,9 @@ nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
   if (s.sigma_segments) {
     j["sigma_segments"] = ParametersJson(*s.sigma_segments);
     nlohmann::json parts = nlohmann::json::array();
-    for (const auto& p : s.part_parameters) parts.push_back(ParametersJson(bias::ToArray(p)));
+    for (const auto& part : s.part_parameters) {
+      parts.push_back(ParametersJson(bias::ToArray(part)));
+    }
     j["parts"] = parts;
   }
   j["delta_t_systematic_s"] = s.dt_systematic_s;

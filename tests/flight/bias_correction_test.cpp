@@ -126,5 +126,32 @@ TEST(BiasCorrection, BadSegmentsAndOptionsAreErrors) {
   EXPECT_TRUE(ParseBiasObjective("variance"));
 }
 
+// Issue 6 acceptance 6: NaN-ridden input is an error naming the cause; a parameter stopped at
+// its bound and too few direction changes are warnings in the summary, never a silent number.
+TEST(BiasCorrection, NaNsAreAnErrorBoundsAndFewTurnsAreWarnings) {
+  const auto& f = Orbit();
+  ASSERT_TRUE(f.ok);
+  auto broken = f.aligned;
+  for (std::size_t i = 0; i < broken.size(); i += 3) broken.yaw_deg[i] = std::nan("");
+  auto nan = EstimateBiases(f.config, broken, f.calibration, {});
+  ASSERT_FALSE(nan);
+  EXPECT_NE(nan.error().message.find("valid wind"), std::string::npos) << nan.error().message;
+
+  BiasCorrectionOptions o;
+  o.zeta_max = 1.05;  // the truth is 1.07
+  o.min_direction_changes = 1000;
+  o.rounds = 1;
+  auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
+  ASSERT_TRUE(s) << s.error().ToString();
+  const auto has = [&](const char* text) {
+    for (const auto& w : s->warnings) {
+      if (w.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has("zeta ended at its bound")) << ::testing::PrintToString(s->warnings);
+  EXPECT_TRUE(has("direction changes")) << ::testing::PrintToString(s->warnings);
+}
+
 }  // namespace
 }  // namespace probecal::bias

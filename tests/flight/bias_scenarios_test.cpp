@@ -3,8 +3,10 @@
 // uncertainties (joint covariance and the spread over disjoint segments).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
-#include <cstdlib>
+#include <initializer_list>
+#include <vector>
 
 #include "bias_test_flight.hpp"
 #include "probecal/core/bias/bias_correction.hpp"
@@ -12,6 +14,11 @@
 
 namespace probecal::bias {
 namespace {
+
+const char* detail_name(int k) {
+  static const char* names[] = {"dtheta", "dphi", "dgamma", "zeta", "dt"};
+  return names[k];
+}
 
 double WindRmse(const bias_test::BiasedFlight& f, const BiasParameters& b, double t0, double t1) {
   auto wind = flight::ComputeFlightWind(f.config, f.aligned, f.calibration, b);
@@ -76,44 +83,134 @@ void Print(const char* what, const BiasCorrectionSummary& s, double before, doub
   for (const auto& n : s.notes) std::printf("  note: %s\n", n.c_str());
 }
 
-void RunScenario(const char* name, const sim::FlightSimulationOptions& options,
-                 BiasCorrectionOptions o) {
+struct Outcome {
+  BiasCorrectionSummary summary;
+  double rmse_before = 0.0, rmse_after = 0.0, truth_db = 0.0;
+  std::array<double, kParameters> error{};
+};
+
+// Runs each method on the flight and prints what it found (the record users read).
+std::vector<Outcome> RunScenario(const char* name, const sim::FlightSimulationOptions& options,
+                                 BiasCorrectionOptions o,
+                                 std::initializer_list<BiasMethod> methods = {BiasMethod::kStaged,
+                                                                              BiasMethod::kJoint}) {
+  std::vector<Outcome> out;
   const auto f = bias_test::SimulateAligned(options, name);
-  ASSERT_TRUE(f.ok);
-  for (BiasMethod m : {BiasMethod::kStaged, BiasMethod::kJoint}) {
+  EXPECT_TRUE(f.ok);
+  if (!f.ok) return out;
+  const double before = WindRmse(f, {}, 0, 0);
+  for (BiasMethod m : methods) {
     o.method = m;
     auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
-    ASSERT_TRUE(s) << s.error().ToString();
-    Print((std::string(name) + " " + std::string(ToString(m))).c_str(), *s, WindRmse(f, {}, 0, 0),
-          WindRmse(f, s->parameters, 0, 0), f.truth.biases);
-    std::printf("  truth at the orbit frequency: %.1f dB\n", TruthOrbitDb(f, *s));
+    EXPECT_TRUE(s) << s.error().ToString();
+    if (!s) return {};
+    Outcome r;
+    r.summary = *s;
+    r.rmse_before = before;
+    r.rmse_after = WindRmse(f, s->parameters, 0, 0);
+    r.truth_db = TruthOrbitDb(f, *s);
+    const auto x = ToArray(s->parameters);
+    const auto& t = f.truth.biases;
+    const double truth[] = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
+    for (int k = 0; k < kParameters; ++k) r.error[k] = x[k] - truth[k];
+    Print((std::string(name) + " " + std::string(ToString(m))).c_str(), *s, r.rmse_before,
+          r.rmse_after, t);
+    std::printf("  truth at the orbit frequency: %.1f dB\n", r.truth_db);
+    out.push_back(r);
+  }
+  return out;
+}
+
+// Acceptance 1's tolerances (dphi: within twice its reported uncertainty).
+void ExpectLaminarTolerances(const Outcome& r) {
+  const auto u = Uncertainty(r.summary);
+  EXPECT_LE(std::abs(r.error[kDeltaTheta]), 0.15);
+  EXPECT_LE(std::abs(r.error[kDeltaGamma]), 0.15);
+  EXPECT_LE(std::abs(r.error[kZeta]), 0.002 * r.summary.parameters.zeta);
+  EXPECT_LE(std::abs(r.error[kDeltaT]), 0.005);
+  EXPECT_LE(std::abs(r.error[kDeltaPhi]), 2.0 * u[kDeltaPhi]);
+  EXPECT_LE(r.rmse_after, 0.1);
+}
+
+// The orbit peak falls by `drop_db`, or to the truth's own level at the orbit frequency (the
+// turbulence has energy at the orbit's scale too: no correction can go below it).
+void ExpectOrbitPeakDrop(const Outcome& r, double drop_db) {
+  ASSERT_TRUE(r.summary.orbit_peak.has_value());
+  const auto& p = *r.summary.orbit_peak;
+  EXPECT_TRUE(p.drop_db >= drop_db || p.after_db <= r.truth_db + 1.5)
+      << "drop " << p.drop_db << " dB, after " << p.after_db << " dB, truth " << r.truth_db
+      << " dB";
+}
+
+// Each parameter's error within `k` reported uncertainties.
+void ExpectCovered(const Outcome& r, double k) {
+  const auto u = Uncertainty(r.summary);
+  for (int i = 0; i < kParameters; ++i) {
+    EXPECT_LE(std::abs(r.error[i]), k * u[i]) << detail_name(i);
   }
 }
 
 TEST(BiasScenario, TableOneLaminarOrbit) {
+  // Issue 6 acceptance 1 with paper 000 Table-1-like biases (dt 2.6 s); the paper's own set is
+  // in bias_correction_test.cpp.
   auto o = bias_test::LaminarOrbit(330.0, 22);
   o.biases = bias_test::TableOneBiases();
   BiasCorrectionOptions bo;
   bo.spread_parts = 3;
-  RunScenario("table1", o, bo);
+  const auto r = RunScenario("table1", o, bo);
+  ASSERT_EQ(r.size(), 2U);
+  for (const auto& m : r) {
+    ExpectLaminarTolerances(m);
+    ExpectOrbitPeakDrop(m, 20.0);
+    EXPECT_GE(m.summary.orbit_peak->drop_db, 20.0);
+  }
 }
 
 TEST(BiasScenario, TurbulentOrbit) {
+  // Issue 6 acceptance 3: sigma 0.5 m/s, L 100 m, the attitude disturbed by the gusts.
   BiasCorrectionOptions bo;
   bo.spread_parts = 3;
-  RunScenario("turbulent-orbit", bias_test::TurbulentOrbit(620.0, 23), bo);
+  const auto r = RunScenario("turbulent-orbit", bias_test::TurbulentOrbit(620.0, 23), bo);
+  ASSERT_EQ(r.size(), 2U);
+  EXPECT_GE(r[0].rmse_before, 0.9);
+  for (const auto& m : r) {
+    EXPECT_LE(m.rmse_after, 0.2);
+    ExpectOrbitPeakDrop(m, 15.0);
+  }
+  ExpectCovered(r[0], 2.0);  // staged: within the +-2 sigma band
+  ExpectCovered(r[1], 3.0);  // joint: its dt moves ~2.2 sigma off (recorded in the docs)
 }
 
 TEST(BiasScenario, SteppedTurbulent) {
+  // Issue 6 acceptance 3, stepped altitudes with the Table-1 dt of 2.6 s.
   BiasCorrectionOptions bo;
   bo.spread_parts = 3;
-  RunScenario("stepped", bias_test::SteppedTurbulent(24), bo);
+  const auto r = RunScenario("stepped", bias_test::SteppedTurbulent(24), bo);
+  ASSERT_EQ(r.size(), 2U);
+  EXPECT_GE(r[0].rmse_before, 0.9);
+  for (const auto& m : r) {
+    EXPECT_LE(m.rmse_after, 0.2);
+    ExpectOrbitPeakDrop(m, 15.0);
+  }
+  ExpectCovered(r[0], 2.0);
+  ExpectCovered(r[1], 3.0);
 }
 
 TEST(BiasScenario, StraightLegsVariance) {
+  // Issue 6 acceptance 4: few direction changes, the variance objective (Eq. 15).
   BiasCorrectionOptions bo;
   bo.objective = BiasObjective::kVariance;
-  RunScenario("legs", bias_test::StraightLegs(25), bo);
+  const auto r = RunScenario("legs", bias_test::StraightLegs(25), bo);
+  ASSERT_EQ(r.size(), 2U);
+  for (const auto& m : r) {
+    EXPECT_EQ(m.summary.objective, "Eq. 15 (variance)");
+    EXPECT_LE(m.rmse_after, 0.1);
+    EXPECT_LE(std::abs(m.error[kDeltaTheta]), 0.15);
+    EXPECT_LE(std::abs(m.error[kDeltaGamma]), 0.15);
+    EXPECT_LE(std::abs(m.error[kZeta]), 0.002 * m.summary.parameters.zeta);
+    EXPECT_LE(std::abs(m.error[kDeltaT]), 0.005);
+    EXPECT_FALSE(m.summary.orbit_peak.has_value());  // a racetrack: no orbit, and a note says so
+  }
 }
 
 }  // namespace

@@ -77,6 +77,8 @@ Status BiasCorrectionOptions::Validate() const {
   if (!(min_segment_s > 0.0)) return bad("min_segment_s must be > 0");
   if (min_direction_changes < 0) return bad("min_direction_changes >= 0");
   if (spread_parts < 0 || spread_parts > 20) return bad("spread_parts in 0..20");
+  if (max_samples != 0 && max_samples < 2000) return bad("max_samples 0 or >= 2000");
+  if (!(fine_window_s == 0.0 || fine_window_s >= 20.0)) return bad("fine_window_s 0 or >= 20");
   if (segment_s && !((*segment_s)[0] >= 0.0 && (*segment_s)[1] > (*segment_s)[0] &&
                      std::isfinite((*segment_s)[1]))) {
     return bad("segment T0:T1 needs 0 <= T0 < T1");
@@ -150,7 +152,8 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
     }
     const Conditioning& c = eval.conditioning();
     const std::size_t side = std::min(c.positive, c.negative);
-    if (kind == Kind::kConditioned && (segment->direction_changes < 1 || side < w.size() / 20)) {
+    if (kind == Kind::kConditioned &&
+        (segment->direction_changes < 1 || side < eval.coarse().size() / 20)) {
       return MakeError(ErrorCode::kInvalidArgument,
                        "bias: the segment has no direction changes to condition on (Eqs. 12-14); "
                        "use --objective variance or another segment");
@@ -183,27 +186,33 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
     }
   } else {
     if (!report(0.0, "bias correction: dt scan")) return cancelled();
-    out.stages.push_back(detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, out.warnings));
+    out.stages.push_back(
+        detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, true, out.warnings));
     if (o.method == BiasMethod::kJoint) {
       // A start inside the basin: one staged round, then all five together.
       out.stages.push_back(detail::Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds,
                                             "dtheta", out.warnings));
       out.stages.push_back(detail::Minimise(eval, kind, {kZeta, kDeltaPhi, kDeltaGamma}, x, bounds,
                                             "zeta, dphi, dgamma", out.warnings));
-      out.stages.push_back(detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, out.warnings));
+      out.stages.push_back(
+          detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, true, out.warnings));
       out.warnings.clear();  // the joint solve decides what ends at a bound
       if (!report(0.3, "bias correction: joint solve")) return cancelled();
       if (auto ok = detail::SolveJoint(eval, x, bounds, out); !ok) {
         return std::unexpected(ok.error());
       }
     } else {
+      // Later rounds start near the minimum: smaller first steps, and dt scanned near it (the
+      // first round's scan, with the angles and zeta corrected, covers the whole range again).
       for (int round = 0; round < o.rounds; ++round) {
         if (!report(0.1 + 0.9 * round / o.rounds, "bias correction")) return cancelled();
+        const double step = round == 0 ? 1.0 : 0.2;
         out.stages.push_back(detail::Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds,
-                                              "dtheta", out.warnings));
+                                              "dtheta", out.warnings, step));
         out.stages.push_back(detail::Minimise(eval, kind, {kZeta, kDeltaPhi, kDeltaGamma}, x,
-                                              bounds, "zeta, dphi, dgamma", out.warnings));
-        out.stages.push_back(detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, out.warnings));
+                                              bounds, "zeta, dphi, dgamma", out.warnings, step));
+        out.stages.push_back(
+            detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, round == 0, out.warnings));
       }
     }
   }

@@ -17,16 +17,20 @@ using Vector5 = std::array<double, kParameters>;
 enum class Kind { kConditioned, kVariance, kMeanVertical, kHighPass };
 const char* Describe(Kind k);
 
+// The objectives on the problem each needs: the mean objectives and the slow dt filters on a
+// strided subset of the segment (options.max_samples), the fast dt filters on every sample of
+// a central window (options.fine_window_s).
 class Evaluator {
  public:
   Evaluator(const BiasProblem& problem, const BiasCorrectionOptions& options);
-  // The objective at x over the segment (or its first `limit` samples); NaN when the wind could
-  // not be computed.
-  double operator()(Kind kind, const Vector5& x, std::size_t limit = 0);
+  // The objective at x; NaN when the wind could not be computed.
+  double operator()(Kind kind, const Vector5& x);
   [[nodiscard]] int evaluations() const { return evaluations_; }
-  // One wind evaluation, the horizontal variance through each filter of `cutoffs` (0: plain).
-  bool FilteredVariances(const Vector5& x, std::span<const double> cutoffs, double* out,
-                         std::size_t limit = 0);
+  // One wind evaluation on `problem`, the horizontal variance through each filter of `cutoffs`
+  // (0: plain): per filter, blocks + 1 values in `out` (the whole, then each of `blocks`
+  // consecutive parts).
+  bool FilteredVariances(const BiasProblem& problem, const Vector5& x,
+                         std::span<const double> cutoffs, std::size_t blocks, double* out);
   void Count() { ++evaluations_; }  // an evaluation made elsewhere (the joint cost)
   // The cutoff of Kind::kHighPass (0: the plain variance); starts at options.highpass_hz.
   void set_dt_cutoff(double hz) { dt_cutoff_hz_ = hz; }
@@ -34,19 +38,37 @@ class Evaluator {
   // The dt stage's estimate of its systematic error (the filter's bias), seconds.
   void set_dt_systematic(double s) { dt_systematic_s_ = s; }
   [[nodiscard]] double dt_systematic() const { return dt_systematic_s_; }
-  [[nodiscard]] const Conditioning& conditioning() const { return conditioning_; }
-  [[nodiscard]] const BiasProblem& problem() const { return problem_; }
+  // The filters whose whole-range dt scan had a clear minimum (later scans near it use these).
+  void set_dt_filters(std::vector<double> cutoffs) { dt_filters_ = std::move(cutoffs); }
+  [[nodiscard]] const std::vector<double>& dt_filters() const { return dt_filters_; }
+  [[nodiscard]] const Conditioning& conditioning() const { return conditioning_; }  // of coarse()
+  [[nodiscard]] const BiasProblem& full() const { return full_; }
+  [[nodiscard]] const BiasProblem& coarse() const { return coarse_; }
+  [[nodiscard]] const BiasProblem& fine() const { return fine_; }
+  // The fast filters' whole-range answer (NaN: none stood out), once they have been scanned.
+  void set_fast_dt(double dt) {
+    fast_dt_ = dt;
+    fast_scanned_ = true;
+  }
+  [[nodiscard]] bool fast_scanned() const { return fast_scanned_; }
+  [[nodiscard]] double fast_dt() const { return fast_dt_; }
+  // coarse() for a filter cutoff up to a twentieth of its rate (and 0), else fine().
+  [[nodiscard]] const BiasProblem& ProblemFor(double cutoff_hz) const;
   [[nodiscard]] const BiasCorrectionOptions& options() const { return options_; }
 
  private:
-  const BiasProblem& problem_;
+  const BiasProblem& full_;
   const BiasCorrectionOptions& options_;
+  BiasProblem coarse_, fine_;
   Conditioning conditioning_;
   SegmentWind wind_;
   HighPassScratch scratch_;
   int evaluations_ = 0;
   double dt_cutoff_hz_ = 1.0;
   double dt_systematic_s_ = 0.0;
+  std::vector<double> dt_filters_;
+  double fast_dt_ = 0.0;
+  bool fast_scanned_ = false;
 };
 
 struct Bounds {
@@ -55,19 +77,21 @@ struct Bounds {
 Bounds MakeBounds(const BiasCorrectionOptions& o);
 
 // Minimises `kind` over the parameters `free` (indices into x), the others held; x is updated.
-// Returns the stage's report; `at_bound` lists parameters that ended within 0.1 % of the range
-// of a bound.
+// Returns the stage's report; a parameter that ends within 0.1 % of the range of a bound is a
+// warning. `step_scale` scales Nelder-Mead's first steps (later rounds start near the minimum).
 StageReport Minimise(Evaluator& eval, Kind kind, const std::vector<int>& free, Vector5& x,
                      const Bounds& bounds, const std::string& name,
-                     std::vector<std::string>& warnings, std::size_t limit = 0);
+                     std::vector<std::string>& warnings, double step_scale = 1.0);
 
-// A dt stage: a scan of dt over its whole range, every candidate filter of the dt objective at
-// once (0: the plain variance, Eq. 15, up to options.highpass_hz); the filter whose minimum has
-// the smallest predicted standard error (curvature of its scan there, effective sample size of
-// its residual) wins, and Nelder-Mead refines within one scan step. Frequency aware: in laminar
-// flow the slow manoeuvres carry dt, in turbulence only the fast motion does.
+// A dt stage: a scan of dt, every candidate filter of the dt objective at once (0: the plain
+// variance, Eq. 15, up to options.highpass_hz): the slow filters on coarse() over the whole
+// range (whole_range) or +-0.5 s, the fast ones on fine() around the slow filters' answer; the
+// filter whose minimum has the smallest predicted error (curvature of its scan there, effective
+// sample size of its residual, distance from the fastest filter's answer) wins, and Nelder-Mead
+// refines within one scan step. Frequency aware: in laminar flow the slow manoeuvres carry dt,
+// in turbulence only the fast motion does.
 StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, double step_s,
-                         std::vector<std::string>& warnings);
+                         bool whole_range, std::vector<std::string>& warnings);
 
 const char* ParameterName(int k);
 

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "probecal/core/wind/rotations.hpp"
@@ -83,7 +84,6 @@ Result<BiasProblem> BiasProblem::Build(const flight::FlightConfig& config,
                        " s stays inside the probe record");
   }
   p.begin_ = lo;
-  p.end_ = hi;
 
   FlowSolution flow;
   if (auto ok = flight::ComputeProbeFlow(a, calibration, 0.0, flow); !ok) {
@@ -94,17 +94,18 @@ Result<BiasProblem> BiasProblem::Build(const flight::FlightConfig& config,
   mounting.pitch_deg = config.probe_mounting_deg[1];
   mounting.yaw_deg = config.probe_mounting_deg[2];
   const Eigen::Matrix3d l_ba = wind::ProbeToBody(mounting);
-  for (auto& c : p.relative_body_) c.resize(n);
+  auto relative = std::make_shared<std::array<std::vector<double>, 3>>();
+  for (auto& c : *relative) c.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d b = l_ba * Eigen::Vector3d(flow.u[i], flow.v[i], flow.w[i]);
-    for (int c = 0; c < 3; ++c) p.relative_body_[c][i] = b[c];
+    for (int c = 0; c < 3; ++c) (*relative)[c][i] = b[c];
   }
   // White sensor noise near the Nyquist frequency would make every objective ripple with the
   // fractional part of the shift (a cubic at half a sample passes 0.64 of the noise variance,
   // at a whole sample all of it), pulling dt to half samples. The aircraft's motion lives far
   // below: a [1 2 3 2 1]/9 smoother (zero at fs/3 and fs/2) takes the noise out first.
   std::vector<double> copy;
-  for (auto& c : p.relative_body_) {
+  for (auto& c : *relative) {
     copy = c;
     for (std::size_t i = 2; i + 2 < n; ++i) {
       c[i] =
@@ -117,7 +118,8 @@ Result<BiasProblem> BiasProblem::Build(const flight::FlightConfig& config,
   if (!rates && r.norm() > 0.0) {
     return MakeError(ErrorCode::kInvalidArgument, "bias: a lever arm needs the INS body rates");
   }
-  const std::size_t m = p.size();
+  p.relative_body_ = std::move(relative);
+  const std::size_t m = hi - lo;
   for (auto* v : {&p.vn_, &p.ve_, &p.vd_, &p.time_s_, &p.yaw_deg_, &p.alt_m_}) v->resize(m);
   for (int c = 0; c < 3; ++c) {
     p.cos_[c].resize(m);
@@ -145,6 +147,88 @@ Result<BiasProblem> BiasProblem::Build(const flight::FlightConfig& config,
   return p;
 }
 
+namespace {
+
+// The centred mean of x over `width` samples at index i ([i - width/2, i - width/2 + width)),
+// over the finite samples of the window (NaN if none), from prefix sums of values and counts.
+class WindowMean {
+ public:
+  WindowMean(const std::vector<double>& x, std::size_t width) : width_(width) {
+    sum_.assign(x.size() + 1, 0.0);
+    count_.assign(x.size() + 1, 0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const bool ok = std::isfinite(x[i]);
+      sum_[i + 1] = sum_[i] + (ok ? x[i] : 0.0);
+      count_[i + 1] = count_[i] + (ok ? 1 : 0);
+    }
+  }
+  double operator()(std::size_t i) const {
+    const std::size_t n = sum_.size() - 1;
+    const std::size_t lo = i >= width_ / 2 ? i - width_ / 2 : 0;
+    const std::size_t hi = std::min(n, lo + width_);
+    const std::size_t c = count_[hi] - count_[lo];
+    return c > 0 ? (sum_[hi] - sum_[lo]) / static_cast<double>(c)
+                 : std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  std::size_t width_;
+  std::vector<double> sum_;
+  std::vector<std::size_t> count_;
+};
+
+}  // namespace
+
+BiasProblem BiasProblem::Subset(std::size_t offset, std::size_t count, std::size_t stride) const {
+  BiasProblem p;
+  stride = std::max<std::size_t>(1, stride);
+  offset = std::min(offset, size() - 1);
+  count = std::clamp<std::size_t>(count, 1, size() - offset);
+  const std::size_t m = (count + stride - 1) / stride;
+  p.begin_ = begin_ + offset * stride_;
+  p.stride_ = stride_ * stride;
+  p.rate_hz_ = rate_hz_;
+  p.notes_ = notes_;
+  // Every stride-th sample alone would fold the noise above the new Nyquist frequency into the
+  // band (on a 20-minute flight at stride 20 the dt scan's error grew fourfold): each kept
+  // sample is the mean of the `stride` samples around it, the probe record's too (before the
+  // shift, so a shifted mean is the mean of the shifted samples).
+  const auto take = [&](const std::vector<double>& from, std::vector<double>& to, bool mean) {
+    to.resize(m);
+    if (!mean || stride == 1) {
+      for (std::size_t j = 0; j < m; ++j) to[j] = from[offset + j * stride];
+      return;
+    }
+    const WindowMean window(from, stride);
+    for (std::size_t j = 0; j < m; ++j) to[j] = window(offset + j * stride);
+  };
+  for (int c = 0; c < 3; ++c) {
+    take(cos_[c], p.cos_[c], true);
+    take(sin_[c], p.sin_[c], true);
+    take(lever_[c], p.lever_[c], true);
+  }
+  take(vn_, p.vn_, true);
+  take(ve_, p.ve_, true);
+  take(vd_, p.vd_, true);
+  take(time_s_, p.time_s_, false);
+  take(yaw_deg_, p.yaw_deg_, false);
+  take(alt_m_, p.alt_m_, false);
+  if (stride == 1) {
+    p.relative_body_ = relative_body_;
+  } else {
+    auto smoothed = std::make_shared<std::array<std::vector<double>, 3>>();
+    for (int c = 0; c < 3; ++c) {
+      const auto& from = (*relative_body_)[c];
+      const WindowMean window(from, p.stride_);
+      auto& to = (*smoothed)[c];
+      to.resize(from.size());
+      for (std::size_t i = 0; i < from.size(); ++i) to[i] = window(i);
+    }
+    p.relative_body_ = std::move(smoothed);
+  }
+  return p;
+}
+
 Status BiasProblem::Evaluate(const BiasParameters& bias, SegmentWind& out, bool jacobian,
                              std::size_t limit) const {
   if (!(bias.zeta > 0.0) || !std::isfinite(bias.delta_t_s)) {
@@ -153,8 +237,9 @@ Status BiasProblem::Evaluate(const BiasParameters& bias, SegmentWind& out, bool 
   const std::size_t m = limit > 0 ? std::min(limit, size()) : size();
   const double shift = bias.delta_t_s * rate_hz_;
   const double first = static_cast<double>(begin_) + shift;
-  if (first < 1.0 || static_cast<double>(end_ - 1) + shift + 2.0 >
-                         static_cast<double>(relative_body_[0].size() - 1)) {
+  const auto& rb = *relative_body_;
+  if (first < 1.0 ||
+      static_cast<double>(end() - 1) + shift + 2.0 > static_cast<double>(rb[0].size() - 1)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "bias: dt " + std::to_string(bias.delta_t_s) +
                          " s moves the segment outside the probe record");
@@ -183,9 +268,9 @@ Status BiasProblem::Evaluate(const BiasParameters& bias, SegmentWind& out, bool 
   double w[4], dw[4];
   CatmullRom(first - base, w, dw);
   const auto i0 = static_cast<std::ptrdiff_t>(base) - 1;
-  const auto& rb = relative_body_;
+  const auto step = static_cast<std::ptrdiff_t>(stride_);
   for (std::size_t j = 0; j < m; ++j) {
-    const std::ptrdiff_t s = i0 + static_cast<std::ptrdiff_t>(j);
+    const std::ptrdiff_t s = i0 + static_cast<std::ptrdiff_t>(j) * step;
     Eigen::Vector3d rel, d_rel;
     for (int c = 0; c < 3; ++c) {
       const double* x = rb[c].data() + s;

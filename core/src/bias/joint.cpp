@@ -54,13 +54,15 @@ class JointCost final : public ceres::CostFunction {
  public:
   JointCost(Evaluator& eval, bool conditioned, const Weights& weights, const Vector5& frozen)
       : eval_(eval), conditioned_(conditioned), w_(weights), frozen_(frozen) {
-    const std::size_t m = eval.problem().size();
-    rate_ = eval.problem().rate_hz();
     cutoff_ = eval.dt_cutoff();
+    const std::size_t m = hp_problem_.size();
+    rate_ = hp_problem_.rate_hz();
     window_ = FilterEdge(rate_, cutoff_);
-    for (std::size_t j = window_; j + window_ < m; j += kHighPassStride) hp_rows_.push_back(j);
+    const std::size_t hp_stride = hp_problem_.stride() > 1 ? 1 : kHighPassStride;
+    for (std::size_t j = window_; j + window_ < m; j += hp_stride) hp_rows_.push_back(j);
     if (!conditioned_) {
-      for (std::size_t j = 0; j < m; j += kVarianceStride) var_rows_.push_back(j);
+      const std::size_t stride = std::max<std::size_t>(1, kVarianceStride / eval.coarse().stride());
+      for (std::size_t j = 0; j < eval.coarse().size(); j += stride) var_rows_.push_back(j);
     }
     set_num_residuals(
         static_cast<int>(2 * hp_rows_.size() + 2 + (conditioned_ ? 2 : 2 * var_rows_.size())));
@@ -77,7 +79,7 @@ class JointCost final : public ceres::CostFunction {
     Vector5 y = frozen_;
     y[kDeltaT] = x[kDeltaT];
     eval_.Count();
-    if (!eval_.problem().Evaluate(FromArray(y), wind_, jac)) return false;
+    if (!hp_problem_.Evaluate(FromArray(y), wind_, jac)) return false;
     double* J = jac ? jacobians[0] : nullptr;
     std::size_t row = 0;
     const auto put = [&](double r, const double* d) {
@@ -111,7 +113,7 @@ class JointCost final : public ceres::CostFunction {
     for (int k = 0; k < kParameters; ++k) d[k] = k == kDeltaPhi ? 1.0 / prior_phi_ : 0.0;
     put(x[kDeltaPhi] / prior_phi_, d);
     eval_.Count();
-    if (!eval_.problem().Evaluate(FromArray(x), wind_, jac)) return false;
+    if (!eval_.coarse().Evaluate(FromArray(x), wind_, jac)) return false;
     // Mean vertical wind.
     {
       double s = 0.0, ds[kParameters] = {};
@@ -185,6 +187,7 @@ class JointCost final : public ceres::CostFunction {
 
  private:
   Evaluator& eval_;
+  const BiasProblem& hp_problem_ = eval_.ProblemFor(eval_.dt_cutoff());
   bool conditioned_;
   Weights w_;
   Vector5 frozen_;
@@ -199,18 +202,19 @@ class JointCost final : public ceres::CostFunction {
 
 // The noise of each residual group at x.
 Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
-  const BiasProblem& p = eval.problem();
+  const BiasProblem& hp = eval.ProblemFor(eval.dt_cutoff());
   SegmentWind w;
   Weights out;
-  if (!p.Evaluate(FromArray(x), w)) return out;
-  const std::size_t window = FilterEdge(p.rate_hz(), eval.dt_cutoff());
+  if (!hp.Evaluate(FromArray(x), w)) return out;
+  const std::size_t window = FilterEdge(hp.rate_hz(), eval.dt_cutoff());
+  const std::size_t stride = hp.stride() > 1 ? 1 : kHighPassStride;
   std::vector<double> he, hn;
-  FilterForDeltaT(w.east, p.rate_hz(), eval.dt_cutoff(), he);
-  FilterForDeltaT(w.north, p.rate_hz(), eval.dt_cutoff(), hn);
+  FilterForDeltaT(w.east, hp.rate_hz(), eval.dt_cutoff(), he);
+  FilterForDeltaT(w.north, hp.rate_hz(), eval.dt_cutoff(), hn);
   double s2 = 0.0, lag = 0.0;
   std::size_t n = 0;
-  for (std::size_t j = window + kHighPassStride; j + window < w.size(); j += kHighPassStride) {
-    const double a = he[j], b = hn[j], pa = he[j - kHighPassStride], pb = hn[j - kHighPassStride];
+  for (std::size_t j = window + stride; j + window < w.size(); j += stride) {
+    const double a = he[j], b = hn[j], pa = he[j - stride], pb = hn[j - stride];
     if (!std::isfinite(a + b + pa + pb)) continue;
     s2 += a * a + b * b;
     lag += a * pa + b * pb;
@@ -221,6 +225,8 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
     const double inflation = (1.0 + rho) / (1.0 - rho);
     out.highpass = 1.0 / std::sqrt(s2 / (2.0 * static_cast<double>(n)) * inflation);
   }
+  const BiasProblem& p = eval.coarse();
+  if (!p.Evaluate(FromArray(x), w)) return out;
   const auto batch = static_cast<std::size_t>(kBatchSeconds * p.rate_hz());
   const auto inverse = [](double se) { return std::isfinite(se) && se > 1e-6 ? 1.0 / se : 1e6; };
   out.vertical = inverse(BatchStandardError(w.up, nullptr, 0, batch));

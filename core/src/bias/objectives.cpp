@@ -118,7 +118,8 @@ std::size_t HighPassWindow(double rate_hz, double cutoff_hz) {
 }
 
 void HighPass(std::span<const double> x, std::size_t window, std::vector<double>& out) {
-  std::vector<double> once, twice;
+  // The optimisers call this thousands of times: keep the buffers (one set per thread).
+  thread_local std::vector<double> once, twice;
   Boxcar(x, window, once);
   Boxcar(once, window, twice);
   out.resize(x.size());

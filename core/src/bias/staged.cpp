@@ -14,20 +14,39 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Nelder-Mead's first steps and the tolerances it stops at, per parameter.
 constexpr Vector5 kStep = {0.5, 0.5, 0.5, 0.01, 0.05};
-constexpr Vector5 kTolerance = {1e-4, 1e-4, 1e-4, 1e-6, 1e-5};
+constexpr Vector5 kTolerance = {1e-3, 1e-3, 1e-3, 1e-5, 1e-4};
+// The dt scans also find each filter's minimum on this many consecutive parts of the segment.
+constexpr std::size_t kBlocks = 5;
+// How far (in the scan's point-to-point scatter) a filter's minimum must lie below the median
+// of its scan: white noise alone leaves the lowest of 200 points about 3 below.
+constexpr double kMinimumStandsOut = 8.0;
+// The filter that locates the fast filters' minimum (Hz).
+constexpr double kLocateHz = 1.0;
+
+// The coarse problem: every k-th sample so at most max_samples remain.
+BiasProblem Coarse(const BiasProblem& p, std::size_t max_samples) {
+  const std::size_t stride = max_samples > 0 ? (p.size() + max_samples - 1) / max_samples : 1;
+  return p.Subset(0, p.size(), stride);
+}
+
+// The fine problem: every sample of the central window.
+BiasProblem Fine(const BiasProblem& p, double window_s) {
+  const auto count = static_cast<std::size_t>(window_s * p.rate_hz());
+  if (window_s <= 0.0 || count >= p.size()) return p.Subset(0, p.size(), 1);
+  return p.Subset((p.size() - count) / 2, count, 1);
+}
 
 struct Trampoline {
   Evaluator* eval;
   Kind kind;
   const std::vector<int>* free;
   Vector5 x;
-  std::size_t limit;
 };
 
 double Objective(unsigned n, const double* y, double* /*grad*/, void* data) {
   auto* t = static_cast<Trampoline*>(data);
   for (unsigned i = 0; i < n; ++i) t->x[static_cast<std::size_t>((*t->free)[i])] = y[i];
-  const double v = (*t->eval)(t->kind, t->x, t->limit);
+  const double v = (*t->eval)(t->kind, t->x);
   // Nelder-Mead must not see a NaN: a point where the wind cannot be computed is "very bad".
   return std::isfinite(v) ? v : std::numeric_limits<double>::max();
 }
@@ -54,14 +73,21 @@ const char* ParameterName(int k) {
 }
 
 Evaluator::Evaluator(const BiasProblem& problem, const BiasCorrectionOptions& options)
-    : problem_(problem),
+    : full_(problem),
       options_(options),
-      conditioning_(ChooseConditioning(problem.aircraft_east(), problem.aircraft_north())),
+      coarse_(Coarse(problem, options.max_samples)),
+      fine_(Fine(problem, options.fine_window_s)),
+      conditioning_(ChooseConditioning(coarse_.aircraft_east(), coarse_.aircraft_north())),
       dt_cutoff_hz_(options.highpass_hz) {}
 
-double Evaluator::operator()(Kind kind, const Vector5& x, std::size_t limit) {
+const BiasProblem& Evaluator::ProblemFor(double cutoff_hz) const {
+  return cutoff_hz <= coarse_.rate_hz() / 20.0 ? coarse_ : fine_;
+}
+
+double Evaluator::operator()(Kind kind, const Vector5& x) {
   ++evaluations_;
-  if (!problem_.Evaluate(FromArray(x), wind_, false, limit)) return kNaN;
+  const BiasProblem& p = kind == Kind::kHighPass ? ProblemFor(dt_cutoff_hz_) : coarse_;
+  if (!p.Evaluate(FromArray(x), wind_)) return kNaN;
   switch (kind) {
     case Kind::kConditioned:
       return ConditionedObjective(wind_, conditioning_).objective();
@@ -72,7 +98,7 @@ double Evaluator::operator()(Kind kind, const Vector5& x, std::size_t limit) {
       return w * w;
     }
     case Kind::kHighPass:
-      return HighPassVariance(wind_, problem_.rate_hz(), dt_cutoff_hz_, scratch_);
+      return HighPassVariance(wind_, p.rate_hz(), dt_cutoff_hz_, scratch_);
   }
   return kNaN;
 }
@@ -86,12 +112,12 @@ Bounds MakeBounds(const BiasCorrectionOptions& o) {
 
 StageReport Minimise(Evaluator& eval, Kind kind, const std::vector<int>& free, Vector5& x,
                      const Bounds& bounds, const std::string& name,
-                     std::vector<std::string>& warnings, std::size_t limit) {
+                     std::vector<std::string>& warnings, double step_scale) {
   StageReport report;
   report.name = name;
   report.objective = Describe(kind);
   const int start = eval.evaluations();
-  report.before = eval(kind, x, limit);
+  report.before = eval(kind, x);
   const auto n = static_cast<unsigned>(free.size());
   nlopt::opt opt(nlopt::LN_NELDERMEAD, n);
   std::vector<double> lo(n), hi(n), y(n), step(n), tol(n);
@@ -100,10 +126,10 @@ StageReport Minimise(Evaluator& eval, Kind kind, const std::vector<int>& free, V
     lo[i] = bounds.lower[k];
     hi[i] = bounds.upper[k];
     y[i] = std::clamp(x[k], lo[i], hi[i]);
-    step[i] = std::min(kStep[k], 0.25 * (hi[i] - lo[i]));
+    step[i] = std::min(kStep[k] * step_scale, 0.25 * (hi[i] - lo[i]));
     tol[i] = kTolerance[k];
   }
-  Trampoline t{&eval, kind, &free, x, limit};
+  Trampoline t{&eval, kind, &free, x};
   double best = kNaN;
   try {
     opt.set_lower_bounds(lo);
@@ -131,72 +157,132 @@ StageReport Minimise(Evaluator& eval, Kind kind, const std::vector<int>& free, V
                          std::to_string(y[i]) + ")");
     }
   }
-  report.after = eval(kind, x, limit);
+  report.after = eval(kind, x);
   report.evaluations = eval.evaluations() - start;
   return report;
 }
 
-bool Evaluator::FilteredVariances(const Vector5& x, std::span<const double> cutoffs, double* out,
-                                  std::size_t limit) {
+bool Evaluator::FilteredVariances(const BiasProblem& problem, const Vector5& x,
+                                  std::span<const double> cutoffs, std::size_t blocks,
+                                  double* out) {
   ++evaluations_;
-  if (!problem_.Evaluate(FromArray(x), wind_, false, limit)) return false;
-  for (std::size_t i = 0; i < cutoffs.size(); ++i) {
-    out[i] = HighPassVariance(wind_, problem_.rate_hz(), cutoffs[i], scratch_);
+  if (!problem.Evaluate(FromArray(x), wind_)) return false;
+  const double rate = problem.rate_hz();
+  for (std::size_t c = 0; c < cutoffs.size(); ++c) {
+    double* o = out + c * (blocks + 1);
+    FilterForDeltaT(wind_.east, rate, cutoffs[c], scratch_.east);
+    FilterForDeltaT(wind_.north, rate, cutoffs[c], scratch_.north);
+    const std::size_t edge = FilterEdge(rate, cutoffs[c]);
+    const std::size_t first = edge, last = wind_.size() > edge ? wind_.size() - edge : 0;
+    if (last <= first + blocks) return false;
+    // Sums of squares (the filtered series has a zero mean) over the whole and each block.
+    std::fill(o, o + blocks + 1, 0.0);
+    std::vector<std::size_t> counts(blocks + 1, 0);
+    const std::size_t span = last - first;
+    for (std::size_t i = first; i < last; ++i) {
+      const double e = scratch_.east[i], n = scratch_.north[i];
+      if (!std::isfinite(e) || !std::isfinite(n)) continue;
+      const double v = e * e + n * n;
+      const std::size_t b = 1 + (i - first) * blocks / span;
+      o[0] += v;
+      o[b] += v;
+      ++counts[0];
+      ++counts[b];
+    }
+    for (std::size_t b = 0; b <= blocks; ++b) {
+      o[b] = counts[b] > 1 ? o[b] / static_cast<double>(counts[b]) : kNaN;
+    }
   }
   return true;
 }
 
-StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, double step_s,
-                         std::vector<std::string>& warnings) {
-  const BiasCorrectionOptions& o = eval.options();
-  std::vector<double> cutoffs;
-  for (double c : {0.0, 0.02, 0.1, 0.3, 1.0, 3.0}) {
-    if (c < o.highpass_hz) cutoffs.push_back(c);
-  }
-  cutoffs.push_back(o.highpass_hz);
-  const std::size_t nc = cutoffs.size();
-  StageReport report;
-  report.name = "dt";
-  const int start = eval.evaluations();
-  const double lo = bounds.lower[kDeltaT], hi = bounds.upper[kDeltaT];
-  const int steps = std::max(4, static_cast<int>(std::ceil((hi - lo) / step_s)));
-  const double h = (hi - lo) / steps;
+namespace {
+
+// A filter's answer for dt: its scan minimum refined by a parabola, and the standard error the
+// curvature there and the residual's effective sample size predict.
+struct Candidate {
+  double cutoff = 0.0, dt = kNaN, sigma = kNaN;
+};
+
+// dt from lo to hi in steps of about h (at least 4), endpoints included.
+std::vector<double> Grid(double lo, double hi, double h) {
+  const int steps = std::max(4, static_cast<int>(std::ceil((hi - lo) / h - 1e-9)));
   std::vector<double> grid(static_cast<std::size_t>(steps + 1));
-  std::vector<double> values(grid.size() * nc, kNaN);
-  Vector5 y = x;
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    grid[i] = lo + h * static_cast<double>(i);
-    y[kDeltaT] = grid[i];
-    eval.FilteredVariances(y, cutoffs, &values[i * nc]);
+    grid[i] = lo + (hi - lo) * static_cast<double>(i) / steps;
   }
-  // Per filter: its grid minimum (refined by a parabola), the curvature there and the
-  // residual's correlation give a predicted standard error.
-  struct Candidate {
-    double cutoff = 0.0, dt = kNaN, sigma = kNaN;
-  };
-  std::vector<Candidate> found;
-  SegmentWind at;
-  std::vector<double> fe, fn;
-  for (std::size_t c = 0; c < nc; ++c) {
-    std::size_t k = 0;
-    double vmin = std::numeric_limits<double>::infinity();
+  return grid;
+}
+
+// Scans dt over `grid` on `problem` through every filter of `cutoffs`; appends the candidates of
+// the filters whose scan has an interior minimum (that stands out of its noise: `check_depth`,
+// for scans over the whole range; and found again on most parts of the segment: `check_parts`).
+void ScanFilters(Evaluator& eval, const BiasProblem& problem, std::span<const double> cutoffs,
+                 const std::vector<double>& grid, Vector5 y, bool check_depth, bool check_parts,
+                 std::vector<Candidate>& found) {
+  const std::size_t nf = cutoffs.size();
+  if (nf == 0) return;
+  // Per grid point and filter: the variance over the segment, then over each of kBlocks parts.
+  const std::size_t nb = kBlocks + 1, nc = nf * nb;
+  std::vector<double> all(grid.size() * nc, kNaN);
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    y[kDeltaT] = grid[i];
+    eval.FilteredVariances(problem, y, cutoffs, kBlocks, &all[i * nc]);
+  }
+  const double h = grid[1] - grid[0];
+  // The refined minimum of column `col` (NaN without an interior minimum of positive curvature).
+  const auto minimum = [&](std::size_t col, std::size_t& k, double& vmin, double& curvature) {
+    k = 0;
+    vmin = std::numeric_limits<double>::infinity();
     for (std::size_t i = 1; i + 1 < grid.size(); ++i) {
-      const double v = values[i * nc + c];
+      const double v = all[i * nc + col];
       if (std::isfinite(v) && v < vmin) {
         vmin = v;
         k = i;
       }
     }
-    if (k == 0) continue;
-    const double vl = values[(k - 1) * nc + c], vr = values[(k + 1) * nc + c];
-    const double curvature = (vl + vr - 2.0 * vmin) / (h * h);
-    if (!(curvature > 0.0)) continue;
+    if (k == 0) return kNaN;
+    const double vl = all[(k - 1) * nc + col], vr = all[(k + 1) * nc + col];
+    curvature = (vl + vr - 2.0 * vmin) / (h * h);
+    if (!(curvature > 0.0)) return kNaN;
+    return grid[k] + 0.5 * h * (vl - vr) / (vl + vr - 2.0 * vmin);
+  };
+  const double rate = problem.rate_hz();
+  SegmentWind at;
+  std::vector<double> fe, fn, column, wiggle;
+  for (std::size_t c = 0; c < nf; ++c) {
+    std::size_t k = 0;
+    double vmin = 0.0, curvature = 0.0;
+    const double dt = minimum(c * nb, k, vmin, curvature);
+    if (!std::isfinite(dt)) continue;
+    // The same filter on each part: the spread of their answers is an honest error where the
+    // residual is not white (a filter that passes little of the aircraft's motion).
+    double sum = 0.0, sum2 = 0.0;
+    std::size_t parts = 0;
+    for (std::size_t b = 1; b < nb; ++b) {
+      std::size_t kb = 0;
+      double vb = 0.0, cb = 0.0;
+      const double d = minimum(c * nb + b, kb, vb, cb);
+      if (!std::isfinite(d)) continue;
+      sum += d;
+      sum2 += d * d;
+      ++parts;
+    }
+    // More than one part without a minimum: undetermined.
+    if (check_parts && parts + 1 < kBlocks) continue;
+    double spread = 0.0;
+    if (parts > 1) {
+      const double mean = sum / static_cast<double>(parts);
+      spread =
+          std::sqrt(std::max(0.0, (sum2 - parts * mean * mean) / static_cast<double>(parts - 1)) /
+                    static_cast<double>(parts));
+    }
     y[kDeltaT] = grid[k];
     eval.Count();
-    if (!eval.problem().Evaluate(FromArray(y), at)) continue;
-    FilterForDeltaT(at.east, eval.problem().rate_hz(), cutoffs[c], fe);
-    FilterForDeltaT(at.north, eval.problem().rate_hz(), cutoffs[c], fn);
-    const std::size_t edge = FilterEdge(eval.problem().rate_hz(), cutoffs[c]);
+    if (!problem.Evaluate(FromArray(y), at)) continue;
+    FilterForDeltaT(at.east, rate, cutoffs[c], fe);
+    FilterForDeltaT(at.north, rate, cutoffs[c], fn);
+    const std::size_t edge = FilterEdge(rate, cutoffs[c]);
     double r2 = 0.0, lag = 0.0;
     std::size_t n = 0;
     for (std::size_t i = edge + 1; i + edge < at.size(); ++i) {
@@ -210,20 +296,101 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     const double effective = static_cast<double>(n) * (1.0 - rho) / (1.0 + rho);
     // A filter that passes only noise (nothing of the aircraft's motion at its frequencies) has
     // a flat scan whose lowest point is anywhere: its minimum must stand out of the scan's
-    // median by far more than a variance estimate of N_eff samples scatters.
-    std::vector<double> column;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      if (std::isfinite(values[i * nc + c])) column.push_back(values[i * nc + c]);
+    // median by far more than the scan wiggles from point to point (second differences, which
+    // a smooth basin does not have; a fast filter's narrow minimum sits on such a plateau).
+    if (check_depth) {
+      column.clear();
+      wiggle.clear();
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        const double v = all[i * nc + c * nb];
+        if (!std::isfinite(v)) continue;
+        column.push_back(v);
+        if (i >= 2 && std::isfinite(all[(i - 1) * nc + c * nb] + all[(i - 2) * nc + c * nb])) {
+          wiggle.push_back(
+              std::abs(v - 2.0 * all[(i - 1) * nc + c * nb] + all[(i - 2) * nc + c * nb]));
+        }
+      }
+      if (wiggle.size() < 4) continue;
+      std::nth_element(column.begin(), column.begin() + column.size() / 2, column.end());
+      std::nth_element(wiggle.begin(), wiggle.begin() + wiggle.size() / 2, wiggle.end());
+      const double scatter = wiggle[wiggle.size() / 2] / (0.6745 * std::sqrt(6.0));
+      if (!(column[column.size() / 2] - vmin >= kMinimumStandsOut * scatter)) continue;
     }
-    std::nth_element(column.begin(), column.begin() + column.size() / 2, column.end());
-    const double depth = (column[column.size() / 2] - vmin) / vmin;
-    if (!(depth >= 10.0 * std::sqrt(2.0 / effective))) continue;
     // O(dt) = <(r + j d)^2>: curvature = 2 <j^2>; least squares: var(d) = 2 O / (N_eff curv).
     Candidate cand;
     cand.cutoff = cutoffs[c];
-    cand.dt = grid[k] + 0.5 * h * (vl - vr) / (vl + vr - 2.0 * vmin);
-    cand.sigma = std::sqrt(2.0 * vmin / (effective * curvature));
+    cand.dt = dt;
+    cand.sigma = std::max(std::sqrt(2.0 * vmin / (effective * curvature)), spread);
     found.push_back(cand);
+  }
+}
+
+}  // namespace
+
+StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, double step_s,
+                         bool whole_range, std::vector<std::string>& warnings) {
+  const BiasCorrectionOptions& o = eval.options();
+  std::vector<double> slow, fast;
+  for (double c : {0.0, 0.02, 0.1, 0.3, 1.0, 3.0}) {
+    if (c < o.highpass_hz) (&eval.ProblemFor(c) == &eval.coarse() ? slow : fast).push_back(c);
+  }
+  (&eval.ProblemFor(o.highpass_hz) == &eval.coarse() ? slow : fast).push_back(o.highpass_hz);
+  // Near the last answer: only the filters the last whole-range scan found a minimum with.
+  const auto& accepted = eval.dt_filters();
+  if (!whole_range && !accepted.empty()) {
+    const auto keep = [&](std::vector<double>& v) {
+      std::erase_if(v, [&](double c) { return std::ranges::find(accepted, c) == accepted.end(); });
+    };
+    keep(slow);
+    keep(fast);
+  } else {
+    whole_range = true;
+  }
+  StageReport report;
+  report.name = "dt";
+  const int start = eval.evaluations();
+  const double lo = bounds.lower[kDeltaT], hi = bounds.upper[kDeltaT];
+  const double h = step_s;
+  const auto around = [&](double centre, double half) {
+    return Grid(std::max(lo, centre - half), std::min(hi, centre + half), half < 0.5 ? 0.5 * h : h);
+  };
+  std::vector<Candidate> found;
+  // The slow filters see the whole segment (strided): the whole range, or around x.
+  ScanFilters(eval, eval.coarse(), slow, whole_range ? Grid(lo, hi, h) : around(x[kDeltaT], 0.5), x,
+              whole_range, true, found);
+  // The fast filters have a minimum narrower than the scan step on a plateau, anywhere in the
+  // range (motion the airframe shares with the gusts moves the slow filters' dt by up to a few
+  // seconds). It is located by a filter at about 1 Hz (fast enough to be near the fast
+  // filters' answer, its minimum wide enough for the step): the slow scan's, or, once, a scan of
+  // the fine window over the whole range; then every fast filter is scanned near it at half the
+  // step.
+  if (!fast.empty()) {
+    double centre = x[kDeltaT];
+    if (whole_range) {
+      centre = kNaN;
+      for (const Candidate& c : found) {
+        if (c.cutoff >= kLocateHz) centre = c.dt;
+      }
+      if (!std::isfinite(centre)) {
+        if (!eval.fast_scanned()) {
+          std::vector<double> locators;
+          for (double c : fast) {
+            if (c <= kLocateHz) locators.push_back(c);
+          }
+          // Without a locator the fast filters are not used: their narrow minimum alone is
+          // easily mimicked by noise on the plateau.
+          std::vector<Candidate> located;
+          if (!locators.empty()) {
+            ScanFilters(eval, eval.fine(), locators, Grid(lo, hi, h), x, true, true, located);
+          }
+          eval.set_fast_dt(located.empty() ? kNaN : located.back().dt);
+        }
+        centre = eval.fast_dt();
+      }
+    }
+    if (std::isfinite(centre)) {
+      ScanFilters(eval, eval.fine(), fast, around(centre, 0.25), x, false, true, found);
+    }
   }
   // Bias-aware choice: the highest cutoff is the least biased by motion the airframe shares
   // with the gusts; a lower one pays for its distance from it beyond twice the reference's own
@@ -252,6 +419,11 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
       }
     }
   }
+  if (whole_range) {
+    std::vector<double> cutoffs;
+    for (const Candidate& c : found) cutoffs.push_back(c.cutoff);
+    eval.set_dt_filters(std::move(cutoffs));
+  }
   eval.set_dt_systematic(systematic);
   eval.set_dt_cutoff(best_cutoff);
   x[kDeltaT] = best_dt;
@@ -260,12 +432,16 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
   local.upper[kDeltaT] = std::min(hi, best_dt + h);
   std::vector<std::string> ignored;  // the local bounds are not the user's
   report.before = eval(Kind::kHighPass, x);
-  const StageReport refined = Minimise(eval, Kind::kHighPass, {kDeltaT}, x, local, "dt", ignored);
+  const StageReport refined =
+      Minimise(eval, Kind::kHighPass, {kDeltaT}, x, local, "dt", ignored, 0.5);
   report.after = refined.after;
   const double margin = 1e-3 * (hi - lo);
   if (x[kDeltaT] <= lo + margin || x[kDeltaT] >= hi - margin) {
     warnings.push_back("dt: the best dt is at the bound (" + std::to_string(x[kDeltaT]) +
                        " s); widen max_abs_dt_s");
+  }
+  if (found.empty()) {
+    warnings.push_back("dt: no filter's scan had a clear minimum; dt kept from the last stage");
   }
   char text[160];
   if (best_cutoff > 0.0) {

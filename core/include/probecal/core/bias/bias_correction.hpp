@@ -51,7 +51,13 @@ struct BiasCorrectionOptions {
   // The highest cutoff the dt stage tries (it tries 0, 0.02, 0.1, 0.3, 1 and 3 Hz below it):
   // in turbulence the airframe follows gusts up to ~1 Hz, and only faster motion is free of it.
   double highpass_hz = 3.0;
-  double dt_scan_step_s = 0.05;  // every dt stage scans the whole range first
+  double dt_scan_step_s = 0.05;  // the first two dt stages scan the whole range, later ones +-0.5 s
+  // Speed: the mean objectives and the slow dt filters see every k-th sample of the segment,
+  // k chosen so at most max_samples remain (0: every sample); filters above a twentieth of that
+  // rate see every sample of a window of fine_window_s at the segment's centre (0: all of it).
+  // The shift stays in full-rate time, so dt keeps its sub-sample resolution either way.
+  std::size_t max_samples = 12000;
+  double fine_window_s = 160.0;
   int rounds = 3;
   int max_evaluations_per_stage = 300;
   double min_segment_s = 60.0;

@@ -6,10 +6,13 @@
 // which are C1 in dt, so the joint least-squares solve has an exact derivative. Evaluate gives
 // the ENU wind over the segment and, on request, its derivatives with respect to each bias.
 // ComputeFlightWind(bias) remains the reference (it re-interpolates the pressures themselves);
-// the two agree to interpolation error (tests/core/bias).
+// the two agree to interpolation error (tests/core/bias). Subset() gives a cheaper problem over
+// every k-th sample or a window of the segment, sharing the probe record: the shift stays in
+// the full-rate index space, so dt keeps its sub-sample resolution on a strided subset.
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -45,10 +48,16 @@ class BiasProblem {
                                    const ProbeCalibration& calibration, std::size_t begin,
                                    std::size_t end, double max_abs_dt_s);
 
-  [[nodiscard]] std::size_t size() const { return end_ - begin_; }
+  // Samples of this problem; the aligned indices it covers are [begin, end) at every stride-th.
+  [[nodiscard]] std::size_t size() const { return time_s_.size(); }
   [[nodiscard]] std::size_t begin() const { return begin_; }
-  [[nodiscard]] std::size_t end() const { return end_; }
-  [[nodiscard]] double rate_hz() const { return rate_hz_; }
+  [[nodiscard]] std::size_t end() const { return begin_ + (size() - 1) * stride_ + 1; }
+  [[nodiscard]] std::size_t stride() const { return stride_; }
+  // The rate of this problem's samples (the aligned rate over the stride).
+  [[nodiscard]] double rate_hz() const { return rate_hz_ / static_cast<double>(stride_); }
+
+  // Every `stride`-th sample of [offset, offset + count) of this problem (clamped; stride >= 1).
+  [[nodiscard]] BiasProblem Subset(std::size_t offset, std::size_t count, std::size_t stride) const;
   [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
   // The aircraft's ground velocity (ENU) and heading over the segment.
   [[nodiscard]] std::span<const double> aircraft_east() const { return ve_; }
@@ -64,10 +73,11 @@ class BiasProblem {
 
  private:
   BiasProblem() = default;
-  std::size_t begin_ = 0, end_ = 0;
-  double rate_hz_ = 200.0;
-  // Whole flight: the probe's relative velocity in body axes (L_BA U_r), for the shift.
-  std::array<std::vector<double>, 3> relative_body_;
+  std::size_t begin_ = 0, stride_ = 1;
+  double rate_hz_ = 200.0;  // of the aligned flight
+  // Whole flight: the probe's relative velocity in body axes (L_BA U_r), for the shift; shared
+  // by the subsets.
+  std::shared_ptr<const std::array<std::vector<double>, 3>> relative_body_;
   // Segment: measured attitude (cosines and sines), INS velocity (NED), omega x r (body).
   std::array<std::vector<double>, 3> cos_, sin_;  // yaw, pitch, roll
   std::vector<double> vn_, ve_, vd_;
