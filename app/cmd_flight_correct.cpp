@@ -4,6 +4,7 @@
 // systematic part), the objective before and after, the orbit peak's drop, the segment, the
 // method, the evaluations and the time of the correction itself.
 #include <QCommandLineParser>
+#include <cmath>
 
 #include <cstdio>
 
@@ -74,6 +75,7 @@ nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
     j["parts"] = parts;
   }
   j["delta_t_systematic_s"] = s.dt_systematic_s;
+  if (std::isfinite(s.dt_scan_sigma_s)) j["delta_t_scan_sigma_s"] = s.dt_scan_sigma_s;
   j["uncertainty"] = ParametersJson(bias::Uncertainty(s));
   if (s.orbit_peak) {
     const auto& o = *s.orbit_peak;

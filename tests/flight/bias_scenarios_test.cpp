@@ -160,6 +160,8 @@ TEST(BiasScenario, TableOneLaminarOrbit) {
   const auto r = RunScenario("table1", o, bo);
   ASSERT_EQ(r.size(), 2U);
   for (const auto& m : r) {
+    // (No coverage check here: in laminar flow zeta's statistical sigma, 2e-5, is below its
+    // error, 1.4e-4, which comes from the calibration surfaces, not the noise.)
     ExpectLaminarTolerances(m);
     ExpectOrbitPeakDrop(m, 20.0);
     EXPECT_GE(m.summary.orbit_peak->drop_db, 20.0);
@@ -177,8 +179,8 @@ TEST(BiasScenario, TurbulentOrbit) {
     EXPECT_LE(m.rmse_after, 0.2);
     ExpectOrbitPeakDrop(m, 15.0);
   }
-  ExpectCovered(r[0], 2.0);  // staged: within the +-2 sigma band
-  ExpectCovered(r[1], 3.0);  // joint: its dt moves ~2.2 sigma off (recorded in the docs)
+  ExpectCovered(r[0], 2.0);  // within the +-2 sigma band
+  ExpectCovered(r[1], 2.0);
 }
 
 TEST(BiasScenario, SteppedTurbulent) {
@@ -193,7 +195,7 @@ TEST(BiasScenario, SteppedTurbulent) {
     ExpectOrbitPeakDrop(m, 15.0);
   }
   ExpectCovered(r[0], 2.0);
-  ExpectCovered(r[1], 3.0);
+  ExpectCovered(r[1], 2.0);
 }
 
 TEST(BiasScenario, StraightLegsVariance) {

@@ -225,6 +225,7 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
   out.mean_w_after = std::sqrt(eval(Kind::kMeanVertical, x));
   const double dt_cutoff = eval.dt_cutoff();
   out.dt_systematic_s = eval.dt_systematic();
+  out.dt_scan_sigma_s = eval.dt_scan_sigma();
   eval.set_dt_cutoff(o.highpass_hz);
   out.highpass_variance_after = eval(Kind::kHighPass, x);
   out.notes.push_back(dt_cutoff > 0.0
@@ -245,6 +246,7 @@ std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s) {
     if (s.sigma) u[k] = (*s.sigma)[k];
     if (s.sigma_segments && !(u[k] >= (*s.sigma_segments)[k])) u[k] = (*s.sigma_segments)[k];
   }
+  if (!(u[kDeltaT] >= s.dt_scan_sigma_s)) u[kDeltaT] = s.dt_scan_sigma_s;
   u[kDeltaT] = std::hypot(u[kDeltaT], s.dt_systematic_s);
   return u;
 }

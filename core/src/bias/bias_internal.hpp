@@ -38,6 +38,8 @@ class Evaluator {
   // The dt stage's estimate of its systematic error (the filter's bias), seconds.
   void set_dt_systematic(double s) { dt_systematic_s_ = s; }
   [[nodiscard]] double dt_systematic() const { return dt_systematic_s_; }
+  void set_dt_scan_sigma(double s) { dt_scan_sigma_s_ = s; }
+  [[nodiscard]] double dt_scan_sigma() const { return dt_scan_sigma_s_; }
   // The filters whose whole-range dt scan had a clear minimum (later scans near it use these).
   void set_dt_filters(std::vector<double> cutoffs) { dt_filters_ = std::move(cutoffs); }
   [[nodiscard]] const std::vector<double>& dt_filters() const { return dt_filters_; }
@@ -66,6 +68,7 @@ class Evaluator {
   int evaluations_ = 0;
   double dt_cutoff_hz_ = 1.0;
   double dt_systematic_s_ = 0.0;
+  double dt_scan_sigma_s_ = 0.0;
   std::vector<double> dt_filters_;
   double fast_dt_ = 0.0;
   bool fast_scanned_ = false;

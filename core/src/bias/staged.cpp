@@ -425,6 +425,7 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     eval.set_dt_filters(std::move(cutoffs));
   }
   eval.set_dt_systematic(systematic);
+  eval.set_dt_scan_sigma(best_sigma);
   eval.set_dt_cutoff(best_cutoff);
   x[kDeltaT] = best_dt;
   Bounds local = bounds;

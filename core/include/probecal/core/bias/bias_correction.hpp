@@ -22,6 +22,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +97,9 @@ struct BiasCorrectionSummary {
   // The dt stage's systematic error: how far the chosen filter's dt may be biased by motion the
   // airframe shares with the gusts (from its lower neighbour, a bias falling as 1/cutoff^2).
   double dt_systematic_s = 0.0;
+  // The dt stage's own standard error of its last scan (curvature and effective sample size, or
+  // the spread of its five parts, whichever is larger); NaN when no filter's scan had a minimum.
+  double dt_scan_sigma_s = std::numeric_limits<double>::quiet_NaN();
   // The orbit frequency from the heading and the drop of the wind speed's peak there; empty
   // (with a note) when the segment is not an orbit.
   std::optional<OrbitPeakDrop> orbit_peak;
@@ -113,7 +117,7 @@ struct BiasCorrectionSummary {
 };
 
 // Each parameter's reported uncertainty: the larger of sigma and sigma_segments (NaN if neither),
-// for dt combined in quadrature with dt_systematic_s.
+// for dt the largest of those and dt_scan_sigma_s, combined in quadrature with dt_systematic_s.
 std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s);
 
 // The calibration segment: options.segment_s, or the longest stretch of steady ground speed
