@@ -11,4 +11,5 @@ probecal_add_gtest(probecal_bias_tests
     bias_problem_test.cpp
     bias_correction_test.cpp
     bias_scenarios_test.cpp
+    bias_evidence_test.cpp
   LIBS probecal::calibration probecal::core)

@@ -8,6 +8,7 @@ target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/bias_correction.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/evidence.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segment.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/comparison.cpp
 )
 # nlopt.hpp wraps the C library inline; NLopt stays out of the public headers.
 find_package(NLopt REQUIRED)
