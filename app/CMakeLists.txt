@@ -10,6 +10,7 @@ add_executable(probecal
   cmd_flight.cpp
   cmd_flight_correct.cpp
   flight_support.cpp
+  flight_evidence.cpp
   cmd_log.cpp
   cmd_probe.cpp
   cmd_rig.cpp

@@ -2,15 +2,18 @@
 // paper 000 (bias/bias_correction.hpp) -> the corrected wind (NetCDF, CSV) and, with --json, one
 // object with the biases and their uncertainties (covariance, spread over disjoint parts, dt's
 // systematic part), the objective before and after, the orbit peak's drop, the segment, the
-// method, the evaluations and the time of the correction itself.
+// method, the evaluations and the time of the correction itself; the reference comparison,
+// profiles and Monte Carlo wind uncertainty (flight_evidence.hpp), --evidence DIR the series.
 #include <QCommandLineParser>
 #include <cmath>
 
 #include <cstdio>
 
 #include "cli_support.hpp"
+#include "flight_evidence.hpp"
 #include "flight_support.hpp"
 #include "probecal/core/bias/bias_correction.hpp"
+#include "probecal/core/bias/comparison.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/truth_check.hpp"
@@ -124,6 +127,22 @@ int RunFlightCorrect(const QStringList& arguments) {
   parser.addOption(
       {QStringLiteral("csv"), QStringLiteral("Corrected wind, CSV."), QStringLiteral("OUT.csv")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print a JSON report on stdout.")});
+  parser.addOption(
+      {QStringLiteral("evidence"),
+       QStringLiteral("Write the series behind the evidence into DIR: wind and yaw before and "
+                      "after, spectra of the horizontal speed, altitude profiles (CSV)."),
+       QStringLiteral("DIR")});
+  parser.addOption({QStringLiteral("monte-carlo"),
+                    QStringLiteral("Wind uncertainty from N Monte Carlo draws (INS accuracy, "
+                                   "calibration, the biases' uncertainty); 0: off."),
+                    QStringLiteral("N"), QStringLiteral("0")});
+  parser.addOption({QStringLiteral("profile-bin"),
+                    QStringLiteral("Altitude bin of the profiles, m."), QStringLiteral("M"),
+                    QStringLiteral("10")});
+  parser.addOption({QStringLiteral("reference-average"),
+                    QStringLiteral("Block length of the means compared with the ground "
+                                   "reference, s (0: every reference sample)."),
+                    QStringLiteral("S"), QStringLiteral("60")});
   parser.addOption({QStringLiteral("progress"),
                     QStringLiteral("Progress line on stderr even when it is not a terminal.")});
   AddDbOption(parser);
@@ -148,6 +167,17 @@ int RunFlightCorrect(const QStringList& arguments) {
     return FailUsage(kCommand, QStringLiteral("--spread wants a count >= 0"));
   }
   if (auto ok = options.Validate(); !ok) return Fail(kCommand, ok.error());
+  bool mc_ok = false, bin_ok = false, avg_ok = false;
+  const int draws = parser.value(QStringLiteral("monte-carlo")).toInt(&mc_ok);
+  const double bin_m = parser.value(QStringLiteral("profile-bin")).toDouble(&bin_ok);
+  const double average_s = parser.value(QStringLiteral("reference-average")).toDouble(&avg_ok);
+  if (!mc_ok || (draws != 0 && draws < 10)) {
+    return FailUsage(kCommand, QStringLiteral("--monte-carlo wants 0 or a count >= 10"));
+  }
+  if (!bin_ok || !(bin_m > 0.0)) return FailUsage(kCommand, QStringLiteral("--profile-bin > 0"));
+  if (!avg_ok || !(average_s >= 0.0)) {
+    return FailUsage(kCommand, QStringLiteral("--reference-average >= 0"));
+  }
 
   auto config = flight::ReadFlightConfig(config_path.toStdString());
   if (!config) return Fail(kCommand, config.error());
@@ -164,6 +194,28 @@ int RunFlightCorrect(const QStringList& arguments) {
   auto corrected =
       flight::ComputeFlightWind(*config, *aligned, cal->document.calibration, summary->parameters);
   if (!corrected) return Fail(kCommand, corrected.error());
+  auto uncorrected = flight::ComputeFlightWind(*config, *aligned, cal->document.calibration, {});
+  if (!uncorrected) return Fail(kCommand, uncorrected.error());
+  std::optional<bias::WindUncertainty> uncertainty;
+  if (draws > 0) {
+    bias::WindUncertaintyOptions mo;
+    mo.draws = draws;
+    auto u = bias::MonteCarloWindUncertainty(*config, *aligned, cal->document.calibration,
+                                             summary->parameters, bias::Uncertainty(*summary), mo,
+                                             progress);
+    if (!u) return Fail(kCommand, u.error());
+    uncertainty = std::move(*u);
+  }
+  EvidenceInput evidence;
+  evidence.before = &uncorrected->wind;
+  evidence.after = &corrected->wind;
+  evidence.reference = streams->sonic ? &*streams->sonic : nullptr;
+  evidence.uncertainty = uncertainty ? &*uncertainty : nullptr;
+  evidence.output_rate_hz = aligned->output_rate_hz;
+  evidence.profile_bin_m = bin_m;
+  evidence.reference_average_s = average_s;
+  if (summary->orbit_peak) evidence.orbit_frequency_hz = summary->orbit_peak->orbit_frequency_hz;
+  const QString evidence_dir = parser.value(QStringLiteral("evidence"));
 
   const QString out_path = parser.value(QStringLiteral("output"));
   if (!out_path.isEmpty()) {
@@ -182,8 +234,14 @@ int RunFlightCorrect(const QStringList& arguments) {
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
+  if (!evidence_dir.isEmpty()) {
+    if (auto ok = WriteEvidenceFiles(evidence_dir.toStdString(), evidence); !ok) {
+      return Fail(kCommand, ok.error(), kExitFailure);
+    }
+  }
   if (parser.isSet(QStringLiteral("json"))) {
     nlohmann::json j = SummaryJson(*summary);
+    j.update(EvidenceJson(evidence));
     j["config"] = config_path.toStdString();
     if (!out_path.isEmpty()) j["output"] = out_path.toStdString();
     if (!config->truth.empty()) {

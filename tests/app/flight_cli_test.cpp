@@ -4,6 +4,8 @@
 // an error naming the file, with nothing half-written.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -74,10 +76,25 @@ TEST_F(Cli, FlightCorrectReportsTheBiasesAndWritesTheCorrectedWind) {
   EXPECT_LT(j["truth"]["rmse_east_mps"].get<double>(), 0.2);
   EXPECT_LT(j["truth"]["rmse_north_mps"].get<double>(), 0.2);
   EXPECT_TRUE(std::filesystem::exists(Path("corrected.nc")));
-  auto joint =
-      Probecal("flight correct --config '" + Path("f/flight.json") + "' --method joint --json");
+  // The evidence: the sonic comparison and profiles before and after, the Monte Carlo wind
+  // uncertainty, and the series behind the figures.
+  EXPECT_LT(std::abs(j["reference"]["after"]["speed_mps"]["mean_difference"].get<double>()),
+            std::abs(j["reference"]["before"]["speed_mps"]["mean_difference"].get<double>()));
+  EXPECT_EQ(j["profile"]["after"].size(), j["profile"]["before"].size());
+  auto joint = Probecal("flight correct --config '" + Path("f/flight.json") +
+                        "' --method joint --spread 0 --monte-carlo 10 --json --evidence '" +
+                        Path("evidence") + "'");
   ASSERT_EQ(joint.code, 0) << joint.err;
-  EXPECT_TRUE(nlohmann::json::parse(joint.out).contains("sigma"));
+  const auto jj = nlohmann::json::parse(joint.out);
+  EXPECT_TRUE(jj.contains("sigma"));
+  ASSERT_TRUE(jj.contains("wind_uncertainty"));
+  EXPECT_GT(jj["wind_uncertainty"]["median_sigma_east_mps"].get<double>(), 0.03);
+  EXPECT_LT(jj["wind_uncertainty"]["median_sigma_east_mps"].get<double>(), 0.3);
+  for (const char* name : {"wind_before_after.csv", "spectrum.csv", "profile.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(Path("evidence/") + name)) << name;
+  }
+  EXPECT_NE(
+      Probecal("flight correct --config '" + Path("f/flight.json") + "' --monte-carlo 3").code, 0);
   auto short_segment =
       Probecal("flight correct --config '" + Path("f/flight.json") + "' --segment 100:120");
   EXPECT_NE(short_segment.code, 0);

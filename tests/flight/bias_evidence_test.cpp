@@ -37,8 +37,8 @@ TEST(BiasEvidence, PeakDropOfASinusoidScaledDownAHundredfold) {
   auto drop = MeasureOrbitPeakDrop(before, after, f, rate);
   ASSERT_TRUE(drop) << drop.error().ToString();
   EXPECT_NEAR(drop->drop_db, 40.0, 0.5);  // amplitude / 100 = power / 1e4
-  EXPECT_FALSE(MeasureOrbitPeakDrop(std::span(before).first(1000), std::span(after).first(1000),
-                                    f, rate));
+  EXPECT_FALSE(
+      MeasureOrbitPeakDrop(std::span(before).first(1000), std::span(after).first(1000), f, rate));
 }
 
 flight::SonicSeries Reference(double seconds) {
@@ -86,7 +86,7 @@ TEST(BiasEvidence, AltitudeProfileBinsSpeedAndDirection) {
   for (int i = 0; i < 2000; ++i) {
     const bool high = i >= 1000;
     wind.altitude_m.push_back(high ? 105.0 : 42.0);
-    wind.eastward.push_back(high ? 6.0 : 0.0);  // towards the east: from 270
+    wind.eastward.push_back(high ? 6.0 : 0.0);    // towards the east: from 270
     wind.northward.push_back(high ? 0.0 : -3.0);  // towards the south: from 0
   }
   wind.time_unix_s.resize(2000, 0.0);

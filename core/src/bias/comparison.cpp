@@ -190,11 +190,13 @@ Status WindUncertaintyOptions::Validate() const {
   return {};
 }
 
-Result<WindUncertainty> MonteCarloWindUncertainty(
-    const flight::FlightConfig& config, const flight::AlignedFlight& aligned,
-    const ProbeCalibration& calibration, const BiasParameters& estimate,
-    const std::array<double, kParameters>& u, const WindUncertaintyOptions& o,
-    const ProgressCallback& progress) {
+Result<WindUncertainty> MonteCarloWindUncertainty(const flight::FlightConfig& config,
+                                                  const flight::AlignedFlight& aligned,
+                                                  const ProbeCalibration& calibration,
+                                                  const BiasParameters& estimate,
+                                                  const std::array<double, kParameters>& u,
+                                                  const WindUncertaintyOptions& o,
+                                                  const ProgressCallback& progress) {
   if (auto ok = o.Validate(); !ok) return std::unexpected(ok.error());
   const auto known = [](double v) { return std::isfinite(v) ? v : 0.0; };
   const double s_theta = std::hypot(o.pitch_roll_deg, o.flow_angle_deg, known(u[kDeltaTheta]));
