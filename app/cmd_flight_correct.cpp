@@ -143,6 +143,13 @@ int RunFlightCorrect(const QStringList& arguments) {
                     QStringLiteral("Block length of the means compared with the ground "
                                    "reference, s (0: every reference sample)."),
                     QStringLiteral("S"), QStringLiteral("60")});
+  parser.addOption({QStringLiteral("store"),
+                    QStringLiteral("Store the biases found in the library as a record of the "
+                                   "aircraft (flight process --biases-from applies it).")});
+  parser.addOption({QStringLiteral("aircraft"),
+                    QStringLiteral("The aircraft --store files the record under (default: the "
+                                   "flight's platform_name)."),
+                    QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("progress"),
                     QStringLiteral("Progress line on stderr even when it is not a terminal.")});
   AddDbOption(parser);
@@ -239,9 +246,36 @@ int RunFlightCorrect(const QStringList& arguments) {
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
+  std::optional<calibration::AircraftBiasRecord> stored;
+  if (parser.isSet(QStringLiteral("store"))) {
+    auto store = OpenStore(parser);
+    if (!store) return Fail(kCommand, store.error());
+    calibration::AircraftBiasRecord r;
+    r.aircraft = parser.isSet(QStringLiteral("aircraft"))
+                     ? parser.value(QStringLiteral("aircraft")).toStdString()
+                     : config->platform_name;
+    r.flight_id = config->flight_id;
+    r.method = summary->method;
+    r.objective = summary->objective;
+    r.segment_t0_s = summary->segment.t0_s;
+    r.segment_t1_s = summary->segment.t1_s;
+    const auto& p = summary->parameters;
+    r.delta_theta_deg = p.delta_theta_deg;
+    r.delta_phi_deg = p.delta_phi_deg;
+    r.delta_gamma_deg = p.delta_gamma_deg;
+    r.zeta = p.zeta;
+    r.delta_t_s = p.delta_t_s;
+    r.uncertainty = bias::Uncertainty(*summary);
+    r.probe_name = cal->probe_name;
+    r.calibration_version = cal->version;
+    auto added = store->AddAircraftBias(r);
+    if (!added) return Fail(kCommand, added.error(), kExitFailure);
+    stored = *added;
+  }
   if (parser.isSet(QStringLiteral("json"))) {
     nlohmann::json j = SummaryJson(*summary);
     j.update(EvidenceJson(evidence));
+    if (stored) j["stored_record"] = {{"aircraft", stored->aircraft}, {"id", stored->id}};
     j["config"] = config_path.toStdString();
     if (!out_path.isEmpty()) j["output"] = out_path.toStdString();
     if (!config->truth.empty()) {

@@ -146,5 +146,42 @@ TEST_F(Cli, LogInfoAndExportOnRealDataflashAndUlog) {
   EXPECT_EQ(Probecal("log info '" + Path("empty.bin") + "'").code, 2);
 }
 
+// Issue 6: the per-aircraft record. Biases found on one flight (--store) are applied to another
+// flight of the same aircraft (flight process --biases-from); an unknown aircraft is an error.
+TEST_F(Cli, BiasesStoredFromOneFlightCorrectTheNext) {
+  const std::string scenario =
+      std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/orbit-laminar.json";
+  for (const char* seed : {"1", "2"}) {
+    auto sim = Probecal("simulate-flight --scenario '" + scenario +
+                        "' --biases paper000 --duration 240 --seed " + seed + " -o '" +
+                        Path(std::string("f") + seed) + "'");
+    ASSERT_EQ(sim.code, 0) << sim.err;
+  }
+  const std::string db = " --db '" + Path("library.db") + "'";
+  auto correct = Probecal("flight correct --config '" + Path("f1/flight.json") +
+                          "' --spread 0 --store --aircraft 'sUAS 2' --json" + db);
+  ASSERT_EQ(correct.code, 0) << correct.err;
+  EXPECT_EQ(nlohmann::json::parse(correct.out)["stored_record"]["id"], 1);
+  auto plain = Probecal("flight process --config '" + Path("f2/flight.json") + "' -o '" +
+                        Path("plain.nc") + "' --json" + db);
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  auto applied = Probecal("flight process --config '" + Path("f2/flight.json") + "' -o '" +
+                          Path("applied.nc") + "' --biases-from 'sUAS 2' --json" + db);
+  ASSERT_EQ(applied.code, 0) << applied.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  const auto a = nlohmann::json::parse(applied.out);
+  EXPECT_EQ(a["bias_record"]["id"], 1);
+  const double before = p["truth"]["northward"]["rmse"].get<double>();
+  const double after = a["truth"]["northward"]["rmse"].get<double>();
+  EXPECT_GT(before, 0.5);
+  EXPECT_LT(after, 0.2);
+  auto missing = Probecal("flight process --config '" + Path("f2/flight.json") + "' -o '" +
+                          Path("x.nc") + "' --biases-from 'sUAS 9'" + db);
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.err.find("no bias record for aircraft 'sUAS 9'"), std::string::npos)
+      << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("x.nc")));
+}
+
 }  // namespace
 }  // namespace probecal::cli_test

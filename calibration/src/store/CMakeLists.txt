@@ -46,6 +46,7 @@ target_sources(probecal_calibration PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/points.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/raw_codec.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/calibrations.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/aircraft_biases.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pcf_import.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sha256.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/store_common.cpp

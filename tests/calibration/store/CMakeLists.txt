@@ -8,4 +8,5 @@ probecal_add_gtest(probecal_store_tests
     calibrations_test.cpp
     pcf_import_test.cpp
     crash_test.cpp
+    aircraft_biases_test.cpp
   LIBS probecal::calibration probecal::core SQLite::SQLite3 nlohmann_json::nlohmann_json)

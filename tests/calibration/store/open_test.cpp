@@ -27,7 +27,7 @@ TEST(ProbeStoreOpen, CreatesFolderAndReopensWithItsData) {
   {
     ProbeStore store = OpenStore(path);
     EXPECT_EQ(store.path(), path);
-    EXPECT_EQ(store.schema_version(), 1);
+    EXPECT_EQ(store.schema_version(), 2);
     ProbeRecord kirk;
     kirk.name = "Kirk";
     kirk.serial = "16328-11";
@@ -40,7 +40,7 @@ TEST(ProbeStoreOpen, CreatesFolderAndReopensWithItsData) {
   }
   ASSERT_TRUE(std::filesystem::exists(path));
   ProbeStore again = OpenStore(path);
-  EXPECT_EQ(again.schema_version(), 1);
+  EXPECT_EQ(again.schema_version(), 2);
   auto kirk = again.FindProbe("Kirk");
   ASSERT_TRUE(kirk) << kirk.error().ToString();
   EXPECT_EQ(kirk->serial, "16328-11");
@@ -49,7 +49,7 @@ TEST(ProbeStoreOpen, CreatesFolderAndReopensWithItsData) {
   EXPECT_EQ(kirk->geometry, R"({"tip":"hemispherical","diameter_mm":3.2})");
 
   RawDb raw(path);
-  EXPECT_EQ(raw.Integer("PRAGMA user_version"), 1);
+  EXPECT_EQ(raw.Integer("PRAGMA user_version"), 2);
   EXPECT_EQ(raw.Integer("PRAGMA application_id"), kProbecalApplicationId);
 }
 
@@ -62,7 +62,7 @@ TEST(ProbeStoreOpen, ConnectionUsesWalForeignKeysAndBusyTimeout) {
   EXPECT_TRUE(s->foreign_keys);
   EXPECT_EQ(s->synchronous, 1);  // NORMAL
   EXPECT_EQ(s->busy_timeout_ms, 5000);
-  EXPECT_EQ(s->user_version, 1);
+  EXPECT_EQ(s->user_version, 2);
   EXPECT_EQ(s->application_id, kProbecalApplicationId);
   // WAL is a property of the file: another connection sees it too.
   RawDb raw(dir.path() / "p.db");
@@ -143,7 +143,7 @@ TEST(ProbeStoreOpen, RefusesANewerSchemaNamingBothVersions) {
   const std::string message = store.error().ToString();
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("schema version 7"), std::string::npos) << message;
-  EXPECT_NE(message.find("supports (1)"), std::string::npos) << message;
+  EXPECT_NE(message.find("supports (2)"), std::string::npos) << message;
   RawDb raw(path);
   EXPECT_EQ(raw.Integer("PRAGMA user_version"), 7);
 }

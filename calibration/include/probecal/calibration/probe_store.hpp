@@ -21,9 +21,11 @@
 // kUnsupported, file-system and locking failures kIo.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -88,6 +90,19 @@ struct StoreSettings {
   int busy_timeout_ms = 0;
   int user_version = 0;
   std::int32_t application_id = 0;
+};
+
+// One bias correction of one aircraft's flight (resources/sql/002_aircraft_biases.sql).
+struct AircraftBiasRecord {
+  static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t id = 0;
+  std::string aircraft, flight_id, created_utc, method, objective;
+  double segment_t0_s = 0.0, segment_t1_s = 0.0;
+  double delta_theta_deg = 0.0, delta_phi_deg = 0.0, delta_gamma_deg = 0.0, zeta = 1.0;
+  double delta_t_s = 0.0;
+  // Uncertainties in the same order (NaN: not known).
+  std::array<double, 5> uncertainty{kUnknown, kUnknown, kUnknown, kUnknown, kUnknown};
+  std::string probe_name, calibration_version, note;
 };
 
 class ProbeStore {
@@ -164,6 +179,15 @@ class ProbeStore {
   // The given version, or the latest when empty; kInvalidArgument when there is none.
   Result<CalibrationRecord> GetCalibration(std::int64_t probe_id, std::optional<int> version = {});
   Result<std::vector<CalibrationRecord>> ListCalibrations(std::int64_t probe_id);  // by version
+
+  // Per-aircraft bias-correction records (paper 000's Delta-epsilon, issue 6). AddAircraftBias
+  // assigns id and created_utc (unless given); the aircraft name must not be empty, zeta > 0
+  // and the segment non-empty. The latest record of an aircraft is the one with the highest id;
+  // FindAircraftBias(name) errors "no bias record for aircraft 'X'" when there is none.
+  Result<AircraftBiasRecord> AddAircraftBias(AircraftBiasRecord record);
+  Result<std::vector<AircraftBiasRecord>> ListAircraftBiases(std::string_view aircraft);  // by id
+  Result<AircraftBiasRecord> FindAircraftBias(std::string_view aircraft,
+                                              std::optional<std::int64_t> id = {});
 
   // Frequency response of a probe's measurement chain (latest wins).
   Status SaveFrequencyResponse(std::int64_t probe_id, const FrequencyResponse& response);
