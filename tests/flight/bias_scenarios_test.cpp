@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <initializer_list>
+#include <span>
 #include <vector>
 
 #include "bias_test_flight.hpp"
@@ -157,9 +158,12 @@ TEST(BiasScenario, TableOneLaminarOrbit) {
   o.biases = bias_test::TableOneBiases();
   BiasCorrectionOptions bo;
   bo.spread_parts = 3;
-  const auto r = RunScenario("table1", o, bo);
-  ASSERT_EQ(r.size(), 2U);
-  for (const auto& m : r) {
+  // Acceptance 2: the paper's literal order runs too; the test records what it finds (printed:
+  // dt runs away on the orbit), it does not judge it.
+  const auto r = RunScenario("table1", o, bo,
+                             {BiasMethod::kStaged, BiasMethod::kJoint, BiasMethod::kPaperLiteral});
+  ASSERT_EQ(r.size(), 3U);
+  for (const auto& m : std::span(r).first(2)) {
     // (No coverage check here: in laminar flow zeta's statistical sigma, 2e-5, is below its
     // error, 1.4e-4, which comes from the calibration surfaces, not the noise.)
     ExpectLaminarTolerances(m);
