@@ -134,7 +134,7 @@ int RunProcess(const QStringList& arguments) {
                   record->aircraft.c_str(), static_cast<long long>(record->id),
                   record->flight_id.c_str(), record->method.c_str(), b.delta_theta_deg,
                   b.delta_phi_deg, b.delta_gamma_deg, b.zeta, b.delta_t_s);
-    corrections.push_back(text);
+    corrections.emplace_back(text);
   }
 
   const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, corrections);

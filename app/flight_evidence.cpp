@@ -74,7 +74,7 @@ nlohmann::json EvidenceJson(const EvidenceInput& in) {
       notes.push_back((before ? after : before).error().message);
     }
   } else {
-    notes.push_back("no reference comparison: the flight names no sonic file");
+    notes.emplace_back("no reference comparison: the flight names no sonic file");
   }
   auto pb = bias::AltitudeProfile(*in.before, in.profile_bin_m);
   auto pa = bias::AltitudeProfile(*in.after, in.profile_bin_m);

@@ -442,7 +442,7 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
                        " s); widen max_abs_dt_s");
   }
   if (found.empty()) {
-    warnings.push_back("dt: no filter's scan had a clear minimum; dt kept from the last stage");
+    warnings.emplace_back("dt: no filter's scan had a clear minimum; dt kept from the last stage");
   }
   char text[160];
   if (best_cutoff > 0.0) {
