@@ -3,6 +3,7 @@
 add_library(probecal_core
   src/apply_calibration.cpp
   src/atmosphere.cpp
+  src/thermodynamics.cpp
   src/clock.cpp
   src/coefficients.cpp
   src/delimited_text.cpp

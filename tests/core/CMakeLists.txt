@@ -3,6 +3,7 @@ probecal_add_gtest(probecal_core_tests
     apply_calibration_test.cpp
     apply_speeds_test.cpp
     atmosphere_test.cpp
+    thermodynamics_test.cpp
     coefficients_test.cpp
     delimited_text_test.cpp
     file_io_test.cpp
