@@ -50,3 +50,4 @@ add_subdirectory(src/output)       # CF-1.8 NetCDF (libnetcdf) and CSV wind file
 add_subdirectory(src/sim)          # the synthetic flight
 add_subdirectory(src/flight)       # flight configuration and the processing pipeline
 add_subdirectory(src/bias)         # the in-flight bias correction (paper 000)
+add_subdirectory(src/profile)      # loiter levels and boundary-layer statistics (paper 001 sec. 3)

@@ -4,6 +4,7 @@ probecal_add_gtest(probecal_core_tests
     apply_speeds_test.cpp
     atmosphere_test.cpp
     thermodynamics_test.cpp
+    profile_levels_test.cpp
     coefficients_test.cpp
     delimited_text_test.cpp
     file_io_test.cpp

@@ -13,3 +13,9 @@ probecal_add_gtest(probecal_bias_tests
     bias_scenarios_test.cpp
     bias_evidence_test.cpp
   LIBS probecal::calibration probecal::core)
+
+# Boundary-layer statistics (issue 7) on a synthetic stepped flight.
+probecal_add_gtest(probecal_profile_tests
+  SOURCES
+    profile_test.cpp
+  LIBS probecal::calibration probecal::core)

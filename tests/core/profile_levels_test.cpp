@@ -1,0 +1,114 @@
+// Issue 7: loiter levels and profile slabs from an altitude series, visits of one altitude
+// numbered, the manual override, and the errors.
+#include "probecal/core/profile/levels.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "probecal/core/profile/level_statistics.hpp"
+
+namespace probecal::profile {
+namespace {
+
+// 10 Hz: 100 m for 120 s, climb at 2 m/s to 140 m, 120 s there, back down to 100 m, 120 s.
+void SteppedTrack(std::vector<double>& t, std::vector<double>& z) {
+  double alt = 100.0;
+  const auto hold = [&](double s) {
+    for (int i = 0; i < static_cast<int>(s * 10); ++i) {
+      t.push_back(t.empty() ? 0.0 : t.back() + 0.1);
+      z.push_back(alt);
+    }
+  };
+  const auto move = [&](double to) {
+    while (std::abs(alt - to) > 1e-9) {
+      alt += std::clamp(to - alt, -0.2, 0.2);
+      t.push_back(t.back() + 0.1);
+      z.push_back(alt);
+    }
+  };
+  hold(120.0);
+  move(140.0);
+  hold(120.0);
+  move(100.0);
+  hold(120.0);
+}
+
+TEST(ProfileLevels, LoiterLevelsWithVisitsNumbered) {
+  std::vector<double> t, z;
+  SteppedTrack(t, z);
+  auto levels = FindLevels(t, z);
+  ASSERT_TRUE(levels) << levels.error().ToString();
+  ASSERT_EQ(levels->size(), 3U);
+  EXPECT_NEAR((*levels)[0].altitude_mean_m, 100.0, 1e-9);
+  EXPECT_NEAR((*levels)[1].altitude_mean_m, 140.0, 1e-9);
+  EXPECT_EQ((*levels)[0].visit, 1);
+  EXPECT_EQ((*levels)[1].visit, 1);
+  EXPECT_EQ((*levels)[2].visit, 2);     // 100 m again
+  EXPECT_GE((*levels)[1].t0_s, 140.0);  // after the 20 s climb
+  EXPECT_LE((*levels)[1].t1_s, 260.0);
+  EXPECT_GT((*levels)[1].duration_s(), 100.0);
+}
+
+TEST(ProfileLevels, ASpiralAscentIsCutIntoAltitudeSlabs) {
+  std::vector<double> t, z;
+  for (int i = 0; i < 1500; ++i) {  // 150 s at 1 m/s from 20 m
+    t.push_back(0.1 * i);
+    z.push_back(20.0 + 0.1 * i);
+  }
+  auto levels = FindLevels(t, z);
+  ASSERT_TRUE(levels) << levels.error().ToString();
+  ASSERT_GE(levels->size(), 12U);
+  for (const auto& l : *levels) {
+    EXPECT_EQ(l.kind, LevelKind::kAscent);
+    EXPECT_LE(l.altitude_max_m - l.altitude_min_m, 10.5);
+  }
+}
+
+TEST(ProfileLevels, ManualSpansAndErrors) {
+  std::vector<double> t, z;
+  SteppedTrack(t, z);
+  const std::vector<std::array<double, 2>> spans = {{10.0, 100.0}, {150.0, 250.0}};
+  auto levels = LevelsFromSpans(t, z, spans);
+  ASSERT_TRUE(levels) << levels.error().ToString();
+  ASSERT_EQ(levels->size(), 2U);
+  EXPECT_NEAR((*levels)[0].t0_s, 10.0, 0.1);
+  EXPECT_NEAR((*levels)[1].altitude_mean_m, 140.0, 1e-9);
+  const std::vector<std::array<double, 2>> outside = {{5000.0, 6000.0}};
+  auto bad = LevelsFromSpans(t, z, outside);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("5000.0:6000.0"), std::string::npos);
+  std::vector<double> climbing(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) climbing[i] = 0.6 * t[i];  // never level, too slow
+  EXPECT_FALSE(FindLevels(t, climbing));
+  EXPECT_FALSE(FindLevels(std::span(t).first(5), std::span(z).first(5)));
+  LevelOptions o;
+  o.trim_s = 40.0;
+  EXPECT_FALSE(o.Validate());
+}
+
+TEST(ProfileLevels, ReynoldsStressOfAKnownField) {
+  // u1 along a wind from the west (towards the east), u3 = -0.5 u1: <u1 u3> = -0.5 <u1^2>.
+  std::vector<double> e, n, u;
+  for (int i = 0; i < 1000; ++i) {
+    const double f = (i % 2 == 0 ? 1.0 : -1.0) * 0.4;
+    e.push_back(5.0 + f);
+    n.push_back(0.0);
+    u.push_back(-0.5 * f);
+  }
+  auto r = ComputeReynoldsStress(e, n, u);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->u1u1, 0.16, 1e-12);
+  EXPECT_NEAR(r->u3u3, 0.04, 1e-12);
+  EXPECT_NEAR(r->u1u3, -0.08, 1e-12);
+  EXPECT_NEAR(r->u2u2, 0.0, 1e-12);
+  EXPECT_NEAR(r->Tke(), 0.1, 1e-12);
+  EXPECT_FALSE(
+      ComputeReynoldsStress(std::span(e).first(5), std::span(n).first(5), std::span(u).first(5)));
+}
+
+}  // namespace
+}  // namespace probecal::profile
