@@ -9,6 +9,7 @@ add_executable(probecal
   cmd_fit_store.cpp
   cmd_flight.cpp
   cmd_flight_correct.cpp
+  cmd_flight_profile.cpp
   flight_support.cpp
   flight_evidence.cpp
   cmd_log.cpp

@@ -77,33 +77,14 @@ int RunProcess(const QStringList& arguments) {
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print a JSON report on stdout.")});
   parser.addOption({QStringLiteral("progress"),
                     QStringLiteral("Progress line on stderr even when it is not a terminal.")});
-  parser.addOption(
-      {QStringLiteral("biases-from"),
-       QStringLiteral("Apply the bias correction stored in the library for this aircraft (its "
-                      "latest record, or record ID), found on another flight by flight correct "
-                      "--store."),
-       QStringLiteral("AIRCRAFT[:ID]")});
+  AddBiasesFromOption(parser);
   AddDbOption(parser);
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
   const QString config_path = parser.value(QStringLiteral("config"));
   const QString out_path = parser.value(QStringLiteral("output"));
-  std::optional<calibration::AircraftBiasRecord> record;
-  if (const QString from = parser.value(QStringLiteral("biases-from")); !from.isEmpty()) {
-    QString aircraft = from;
-    std::optional<std::int64_t> id;
-    if (const auto colon = from.lastIndexOf(QLatin1Char(':')); colon > 0) {
-      bool ok = false;
-      id = from.mid(colon + 1).toLongLong(&ok);
-      if (!ok) return FailUsage(kCommand, QStringLiteral("--biases-from wants AIRCRAFT[:ID]"));
-      aircraft = from.left(colon);
-    }
-    auto store = OpenStore(parser);
-    if (!store) return Fail(kCommand, store.error());
-    auto found = store->FindAircraftBias(aircraft.toStdString(), id);
-    if (!found) return Fail(kCommand, found.error());
-    record = *found;
-  }
+  auto record = StoredBiases(parser);
+  if (!record) return Fail(kCommand, record.error());
   if (config_path.isEmpty() || out_path.isEmpty()) {
     return FailUsage(kCommand, QStringLiteral("--config and -o are required"));
   }
@@ -116,25 +97,12 @@ int RunProcess(const QStringList& arguments) {
                                        StderrProgress(parser.isSet(QStringLiteral("progress"))));
   if (!product) return Fail(kCommand, product.error());
   std::vector<std::string> corrections;
-  if (record) {
-    flight::BiasParameters b;
-    b.delta_theta_deg = record->delta_theta_deg;
-    b.delta_phi_deg = record->delta_phi_deg;
-    b.delta_gamma_deg = record->delta_gamma_deg;
-    b.zeta = record->zeta;
-    b.delta_t_s = record->delta_t_s;
-    auto corrected =
-        flight::ComputeFlightWind(*config, product->aligned, cal->document.calibration, b);
+  if (*record) {
+    auto corrected = flight::ComputeFlightWind(*config, product->aligned, cal->document.calibration,
+                                               ToBiases(**record));
     if (!corrected) return Fail(kCommand, corrected.error());
     product->result = std::move(*corrected);
-    char text[240];
-    std::snprintf(text, sizeof text,
-                  "bias correction (paper 000) from the library: aircraft %s record %lld (flight "
-                  "%s; %s): dtheta %.3f deg; dphi %.3f deg; dgamma %.3f deg; zeta %.5f; dt %.4f s",
-                  record->aircraft.c_str(), static_cast<long long>(record->id),
-                  record->flight_id.c_str(), record->method.c_str(), b.delta_theta_deg,
-                  b.delta_phi_deg, b.delta_gamma_deg, b.zeta, b.delta_t_s);
-    corrections.emplace_back(text);
+    corrections.push_back(DescribeStoredBiases(**record));
   }
 
   const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, corrections);
@@ -168,16 +136,7 @@ int RunProcess(const QStringList& arguments) {
                           {"write", secs(t1, t2)},
                           {"total", secs(t0, t2)}}},
                         {"notes", product->notes}};
-    if (record) {
-      j["bias_record"] = {{"aircraft", record->aircraft},
-                          {"id", record->id},
-                          {"flight_id", record->flight_id},
-                          {"delta_theta_deg", record->delta_theta_deg},
-                          {"delta_phi_deg", record->delta_phi_deg},
-                          {"delta_gamma_deg", record->delta_gamma_deg},
-                          {"zeta", record->zeta},
-                          {"delta_t_s", record->delta_t_s}};
-    }
+    if (*record) j["bias_record"] = StoredBiasesJson(**record);
     if (!config->truth.empty()) {
       auto truth = TruthJson(*config, *product);
       if (!truth) return Fail(kCommand, truth.error());
@@ -206,12 +165,16 @@ int RunFlight(const QStringList& arguments) {
   QStringList rest = arguments.mid(1);
   if (sub == QStringLiteral("process")) return RunProcess(rest);
   if (sub == QStringLiteral("correct")) return RunFlightCorrect(rest);
+  if (sub == QStringLiteral("profile")) return RunFlightProfile(rest);
   std::fprintf(stderr,
                "usage: probecal flight process --config FLIGHT.json -o OUT.nc [--csv OUT.csv] "
                "[--json]\n"
                "       probecal flight correct --config FLIGHT.json [--segment T0:T1|auto]\n"
                "           [--method staged|joint|paper] [--objective conditioned|variance]\n"
-               "           [--json] [-o OUT.nc] [--csv OUT.csv]\n");
+               "           [--json] [-o OUT.nc] [--csv OUT.csv]\n"
+               "       probecal flight profile --config FLIGHT.json -o PROFILE.nc [--csv P.csv]\n"
+               "           [--levels T0:T1,...] [--correct | --biases-from AIRCRAFT[:ID]]\n"
+               "           [--with FLIGHT2.json] [--json]\n");
   return sub.isEmpty() || sub == QStringLiteral("--help") ? kExitOk : kExitBadInput;
 }
 

@@ -2,6 +2,7 @@
 #include "flight_support.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "probecal/core/file_io.hpp"
@@ -76,6 +77,69 @@ Status WriteWindFiles(const std::string& netcdf_path, const std::string& csv_pat
     return std::unexpected(ok.error().At(csv_path));
   }
   return {};
+}
+
+void AddBiasesFromOption(QCommandLineParser& parser) {
+  parser.addOption(
+      {QStringLiteral("biases-from"),
+       QStringLiteral("Apply the bias correction stored in the library for this aircraft (its "
+                      "latest record, or record ID), found on another flight by flight correct "
+                      "--store."),
+       QStringLiteral("AIRCRAFT[:ID]")});
+}
+
+Result<std::optional<calibration::AircraftBiasRecord>> StoredBiases(
+    const QCommandLineParser& parser) {
+  const QString from = parser.value(QStringLiteral("biases-from"));
+  if (from.isEmpty()) return std::optional<calibration::AircraftBiasRecord>{};
+  QString aircraft = from;
+  std::optional<std::int64_t> id;
+  if (const auto colon = from.lastIndexOf(QLatin1Char(':')); colon > 0) {
+    bool ok = false;
+    id = from.mid(colon + 1).toLongLong(&ok);
+    if (!ok) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "--biases-from wants AIRCRAFT[:ID], not '" + from.toStdString() + "'");
+    }
+    aircraft = from.left(colon);
+  }
+  auto store = OpenStore(parser);
+  if (!store) return std::unexpected(store.error());
+  auto found = store->FindAircraftBias(aircraft.toStdString(), id);
+  if (!found) return std::unexpected(found.error());
+  return std::optional<calibration::AircraftBiasRecord>(std::move(*found));
+}
+
+flight::BiasParameters ToBiases(const calibration::AircraftBiasRecord& r) {
+  flight::BiasParameters b;
+  b.delta_theta_deg = r.delta_theta_deg;
+  b.delta_phi_deg = r.delta_phi_deg;
+  b.delta_gamma_deg = r.delta_gamma_deg;
+  b.zeta = r.zeta;
+  b.delta_t_s = r.delta_t_s;
+  return b;
+}
+
+std::string DescribeStoredBiases(const calibration::AircraftBiasRecord& r) {
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "bias correction (paper 000) from the library: aircraft %s record %lld (flight "
+                "%s; %s): dtheta %.3f deg; dphi %.3f deg; dgamma %.3f deg; zeta %.5f; dt %.4f s",
+                r.aircraft.c_str(), static_cast<long long>(r.id), r.flight_id.c_str(),
+                r.method.c_str(), r.delta_theta_deg, r.delta_phi_deg, r.delta_gamma_deg, r.zeta,
+                r.delta_t_s);
+  return text;
+}
+
+nlohmann::json StoredBiasesJson(const calibration::AircraftBiasRecord& r) {
+  return {{"aircraft", r.aircraft},
+          {"id", r.id},
+          {"flight_id", r.flight_id},
+          {"delta_theta_deg", r.delta_theta_deg},
+          {"delta_phi_deg", r.delta_phi_deg},
+          {"delta_gamma_deg", r.delta_gamma_deg},
+          {"zeta", r.zeta},
+          {"delta_t_s", r.delta_t_s}};
 }
 
 }  // namespace probecal::app

@@ -6,11 +6,14 @@
 #include <QStringList>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/probe_store.hpp"
 #include "probecal/core/flight/flight_config.hpp"
+#include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/streams.hpp"
 
 namespace probecal::app {
@@ -38,7 +41,17 @@ flight::WindProvenance MakeProvenance(const flight::FlightConfig& config,
 Status WriteWindFiles(const std::string& netcdf_path, const std::string& csv_path,
                       const flight::WindSeries& wind, const flight::WindProvenance& provenance);
 
-// probecal flight correct (cmd_flight_correct.cpp).
+// --biases-from AIRCRAFT[:ID] (flight process, flight profile): the stored record of the
+// library, or none when the option is not given. Errors name the database and the aircraft.
+void AddBiasesFromOption(QCommandLineParser& parser);
+Result<std::optional<calibration::AircraftBiasRecord>> StoredBiases(
+    const QCommandLineParser& parser);
+flight::BiasParameters ToBiases(const calibration::AircraftBiasRecord& record);
+std::string DescribeStoredBiases(const calibration::AircraftBiasRecord& record);  // provenance
+nlohmann::json StoredBiasesJson(const calibration::AircraftBiasRecord& record);
+
+// probecal flight correct (cmd_flight_correct.cpp) and flight profile (cmd_flight_profile.cpp).
 int RunFlightCorrect(const QStringList& arguments);
+int RunFlightProfile(const QStringList& arguments);
 
 }  // namespace probecal::app

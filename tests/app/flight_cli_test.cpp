@@ -183,5 +183,51 @@ TEST_F(Cli, BiasesStoredFromOneFlightCorrectTheNext) {
   EXPECT_FALSE(std::filesystem::exists(Path("x.nc")));
 }
 
+// Issue 7 acceptance 4 as a user runs it: flight profile on a stepped turbulent flight writes a
+// CF profile file that ncdump reads, with the names, units and standard names checked; the
+// levels, the trend over visits and the ground reference's intervals in --json; a bad --levels
+// is an error and writes nothing.
+TEST_F(Cli, FlightProfileWritesACfProfileFile) {
+  const std::string scenario =
+      std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/stepped-turbulent.json";
+  ASSERT_EQ(Probecal("simulate-flight --scenario '" + scenario + "' -o '" + Path("f") + "'").code,
+            0);
+  auto run =
+      Probecal("flight profile --config '" + Path("f/flight.json") + "' -o '" + Path("profile.nc") +
+               "' --csv '" + Path("profile.csv") + "' --correct --json");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["levels"].size(), 3U);  // 20 m, 120 m, 20 m again
+  EXPECT_EQ(j["levels"][2]["visit"], 2);
+  EXPECT_LT(j["levels"][0]["reynolds_stress_m2_s2"]["u1u3"].get<double>(), 0.0);
+  EXPECT_EQ(j["trend"].size(), 2U);
+  EXPECT_GE(j["reference"].size(), 1U);
+  EXPECT_EQ(j["corrections"].size(), 1U);
+  EXPECT_TRUE(fs::exists(Path("profile.csv")));
+
+  auto bad = Probecal("flight profile --config '" + Path("f/flight.json") + "' -o '" +
+                      Path("bad.nc") + "' --levels 100:x");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("--levels"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(Path("bad.nc")));
+
+  if (std::system("ncdump -h /dev/null >/dev/null 2>&1") == 127) GTEST_SKIP() << "no ncdump";
+  const std::string header = Path("profile.txt");
+  ASSERT_EQ(std::system(("ncdump -h '" + Path("profile.nc") + "' > '" + header + "'").c_str()), 0);
+  const std::string cdl = probecal::ReadFileBytes(header).value_or("");
+  for (const char* needle :
+       {":featureType = \"profile\"", ":Conventions = \"CF-1.8\"", "level = 3",
+        "altitude:standard_name = \"altitude\"", "altitude:positive = \"up\"",
+        "time:units = \"seconds since 1970-01-01", "time:bounds = \"time_bounds\"",
+        "wind_speed:standard_name = \"wind_speed\"", "wind_speed:units = \"m s-1\"",
+        "wind_from_direction:units = \"degree\"", "tke:units = \"m2 s-2\"",
+        "u1u3:units = \"m2 s-2\"", "virtual_potential_temperature:units = \"K\"",
+        "humidity_mixing_ratio:standard_name = \"humidity_mixing_ratio\"",
+        "level_kind:flag_meanings = \"loiter ascent descent\"", "trend_altitude",
+        ":corrections_applied = \"", ":comment = \"humidity from the PTU sonde"}) {
+    EXPECT_NE(cdl.find(needle), std::string::npos) << needle;
+  }
+}
+
 }  // namespace
 }  // namespace probecal::cli_test

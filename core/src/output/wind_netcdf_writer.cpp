@@ -20,6 +20,7 @@
 #include "netcdf_util.hpp"
 #include "probecal/core/output/wind_netcdf.hpp"
 #include "probecal/core/output/wind_series_check.hpp"
+#include "temporary_netcdf.hpp"
 #include "wind_time.hpp"
 #include "wind_variables.hpp"
 
@@ -28,68 +29,6 @@ namespace probecal::output {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-// The temporary file beside the target; removed (and the NetCDF handle aborted) unless
-// Commit() renamed it over the target.
-class TemporaryNetcdf {
- public:
-  explicit TemporaryNetcdf(const std::filesystem::path& target) : target_(target) {}
-  ~TemporaryNetcdf() {
-    if (ncid_ >= 0) nc_abort(ncid_);
-    if (!path_.empty()) ::unlink(path_.c_str());
-  }
-  TemporaryNetcdf(const TemporaryNetcdf&) = delete;
-  TemporaryNetcdf& operator=(const TemporaryNetcdf&) = delete;
-
-  Status Create() {
-    const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : ".";
-    std::string tmpl = (dir / ("." + target_.filename().string() + ".XXXXXX")).string();
-    const int fd = ::mkstemp(tmpl.data());
-    if (fd < 0) return IoError(std::string("cannot create output: ") + std::strerror(errno));
-    ::close(fd);
-    path_ = tmpl;
-    const int status = nc_create(path_.c_str(), NC_NETCDF4 | NC_CLASSIC_MODEL | NC_CLOBBER, &ncid_);
-    if (status != NC_NOERR) {
-      ncid_ = -1;
-      return IoError(std::string("cannot create NetCDF file: ") + nc_strerror(status));
-    }
-    return {};
-  }
-
-  [[nodiscard]] int ncid() const { return ncid_; }
-
-  // Closes the NetCDF file, flushes it to disk and renames it over the target.
-  Status Commit() {
-    const int status = nc_close(ncid_);
-    ncid_ = -1;
-    if (status != NC_NOERR) return IoError(std::string("close failed: ") + nc_strerror(status));
-    const int fd = ::open(path_.c_str(), O_RDONLY);
-    if (fd < 0 || ::fsync(fd) != 0) {
-      const int err = errno;
-      if (fd >= 0) ::close(fd);
-      return IoError(std::string("fsync failed: ") + std::strerror(err));
-    }
-    ::close(fd);
-    // mkstemp creates 0600; give the file the usual permissions (umask applies).
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::chmod(path_.c_str(), 0666 & ~mask);
-    if (std::rename(path_.c_str(), target_.c_str()) != 0) {
-      return IoError(std::string("rename failed: ") + std::strerror(errno));
-    }
-    path_.clear();
-    return {};
-  }
-
- private:
-  [[nodiscard]] std::unexpected<Error> IoError(std::string message) const {
-    return std::unexpected(Error{ErrorCode::kIo, std::move(message), target_.string(), 0, -1});
-  }
-
-  std::filesystem::path target_;
-  std::string path_;
-  int ncid_ = -1;
-};
 
 // Mantissa bits that keep `digits` significant decimal digits.
 int SignificantBits(int digits) { return static_cast<int>(std::ceil(digits * 3.321928094887362)); }
@@ -372,7 +311,7 @@ Status WriteWindNetcdf(const std::filesystem::path& path, const flight::WindSeri
     return std::unexpected(s.error().At(file));
   }
   const std::lock_guard lock(detail::NetcdfMutex());
-  TemporaryNetcdf temporary(path);
+  detail::TemporaryNetcdf temporary(path);
   if (auto s = temporary.Create(); !s) return s;
   if (auto s = WriteContents(temporary.ncid(), series, provenance, options); !s) {
     return std::unexpected(s.error().At(file));

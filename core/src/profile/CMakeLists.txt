@@ -3,4 +3,5 @@
 target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/levels.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/level_statistics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/flight_profile.cpp
 )

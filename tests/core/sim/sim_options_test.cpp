@@ -53,7 +53,7 @@ TEST(SimOptions, DefaultsAreValidAndErrorsNameTheField) {
        "sensors.probe_daq.noise_pa"},
       {[](FlightSimulationOptions& o) { o.sensors.autopilot.clock.drift_ppm = 5000.0; },
        "sensors.autopilot.clock.drift_ppm"},
-      {[](FlightSimulationOptions& o) { o.biases.dt_s = 1.0; }, "biases.dt_s"},
+      {[](FlightSimulationOptions& o) { o.biases.dt_s = 6.0; }, "biases.dt_s"},
       {[](FlightSimulationOptions& o) { o.biases.zeta = std::nan(""); }, "biases.zeta"},
   };
   for (const Case& c : cases) {

@@ -20,7 +20,7 @@ namespace probecal::profile {
 
 struct LevelStatisticsOptions {
   double inertial_lo_hz = 1.0, inertial_hi_hz = 8.0;  // where the -5/3 slope is fitted
-  double segment_s = 10.0;  // Welch segments (0.1 Hz bins)
+  double segment_s = 10.0;                            // Welch segments (0.1 Hz bins)
   int bins_per_decade = 10;
   [[nodiscard]] Status Validate() const;
 };

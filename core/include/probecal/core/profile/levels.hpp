@@ -20,8 +20,8 @@ struct LevelOptions {
   double trim_s = 5.0;                // left out at each end of a level (entry and exit)
   double same_altitude_m = 5.0;       // levels this close in mean altitude are visits of one
   double min_profile_rate_mps = 0.8;  // |climb rate| above this for min_profile_s: a profile
-  double min_profile_s = 60.0;  // (the short climbs between loiter levels are not profiles)
-  double profile_bin_m = 10.0;  // altitude slab of a profile
+  double min_profile_s = 60.0;        // (the short climbs between loiter levels are not profiles)
+  double profile_bin_m = 10.0;        // altitude slab of a profile
   [[nodiscard]] Status Validate() const;
 };
 
