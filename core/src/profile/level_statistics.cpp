@@ -114,7 +114,10 @@ Result<LevelStatistics> ComputeLevelStatistics(const flight::WindSeries& wind, c
     return MakeError(ErrorCode::kInvalidArgument, "level statistics: the level is not in the wind");
   }
   const std::size_t b = level.begin, m = level.end - level.begin;
-  const auto part = [&](const std::vector<double>& v) { return std::span(v).subspan(b, m); };
+  // A column of the level (empty when the series lacks it).
+  const auto part = [&](const std::vector<double>& v) {
+    return v.size() == wind.size() ? std::span(v).subspan(b, m) : std::span<const double>();
+  };
   auto stress = ComputeReynoldsStress(part(wind.eastward), part(wind.northward), part(wind.upward));
   if (!stress) return std::unexpected(stress.error());
   LevelStatistics out;
