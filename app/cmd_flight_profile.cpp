@@ -153,6 +153,11 @@ int RunFlightProfile(const QStringList& arguments) {
                     QStringLiteral("PROFILE.nc")});
   parser.addOption({QStringLiteral("csv"), QStringLiteral("Also write the levels as CSV."),
                     QStringLiteral("PROFILE.csv")});
+  parser.addOption({QStringLiteral("spectra"),
+                    QStringLiteral("Write the spectra of u1, u2, u3 per level with the -5/3 "
+                                   "reference and the probe's frequency response (from the "
+                                   "library, when it has one for the probe) as CSV."),
+                    QStringLiteral("SPECTRA.csv")});
   parser.addOption({QStringLiteral("levels"),
                     QStringLiteral("The levels as time spans (s from the first sample) instead "
                                    "of finding them."),
@@ -220,13 +225,35 @@ int RunFlightProfile(const QStringList& arguments) {
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
+  std::vector<std::string> notes = prof->notes;
+  if (const QString spectra = parser.value(QStringLiteral("spectra")); !spectra.isEmpty()) {
+    // The probe's measured frequency response, when the library has one.
+    std::optional<FrequencyResponse> response;
+    if (auto store = OpenStore(parser)) {
+      if (auto probe = store->FindProbe(in->calibration.probe_name)) {
+        if (auto fr = store->LatestFrequencyResponse(probe->id); fr && *fr) response = **fr;
+      }
+    }
+    if (!response) {
+      notes.push_back("no measured frequency response of probe '" + in->calibration.probe_name +
+                      "' in the library: the spectra file has no probe_power_gain column");
+    }
+    const profile::LevelStatisticsOptions defaults;
+    if (auto ok = WriteFileAtomically(
+            spectra.toStdString(),
+            output::WriteSpectraCsv(*prof, defaults.inertial_lo_hz, defaults.inertial_hi_hz,
+                                    response ? &*response : nullptr));
+        !ok) {
+      return Fail(kCommand, ok.error(), kExitFailure);
+    }
+  }
   const double t0 = in->wind.time_unix_s.front();
   if (parser.isSet(QStringLiteral("json"))) {
     nlohmann::json j = {{"config", config_path.toStdString()},
                         {"output", out_path.toStdString()},
                         {"levels", LevelsJson(*prof, t0)},
                         {"corrections", in->corrections},
-                        {"notes", prof->notes}};
+                        {"notes", notes}};
     nlohmann::json trend = nlohmann::json::array();
     for (const auto& t : prof->trend) {
       trend.push_back({{"altitude_m", t.altitude_m},

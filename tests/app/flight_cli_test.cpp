@@ -192,9 +192,9 @@ TEST_F(Cli, FlightProfileWritesACfProfileFile) {
       std::string(PROBECAL_SOURCE_DIR) + "/resources/flights/stepped-turbulent.json";
   ASSERT_EQ(Probecal("simulate-flight --scenario '" + scenario + "' -o '" + Path("f") + "'").code,
             0);
-  auto run =
-      Probecal("flight profile --config '" + Path("f/flight.json") + "' -o '" + Path("profile.nc") +
-               "' --csv '" + Path("profile.csv") + "' --correct --json");
+  auto run = Probecal("flight profile --config '" + Path("f/flight.json") + "' -o '" +
+                      Path("profile.nc") + "' --csv '" + Path("profile.csv") + "' --spectra '" +
+                      Path("spectra.csv") + "' --correct --json");
   ASSERT_EQ(run.code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
   ASSERT_EQ(j["levels"].size(), 3U);  // 20 m, 120 m, 20 m again
@@ -204,6 +204,9 @@ TEST_F(Cli, FlightProfileWritesACfProfileFile) {
   EXPECT_GE(j["reference"].size(), 1U);
   EXPECT_EQ(j["corrections"].size(), 1U);
   EXPECT_TRUE(fs::exists(Path("profile.csv")));
+  const std::string spectra = probecal::ReadFileBytes(Path("spectra.csv")).value_or("");
+  EXPECT_EQ(spectra.rfind("level,component,frequency_hz,psd_m2_s-2_Hz-1,reference_minus", 0), 0U);
+  EXPECT_NE(spectra.find("\n2,u3,"), std::string::npos);  // every level and component
 
   auto bad = Probecal("flight profile --config '" + Path("f/flight.json") + "' -o '" +
                       Path("bad.nc") + "' --levels 100:x");

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "probecal/core/output/profile_netcdf.hpp"
 #include "probecal/core/profile/level_statistics.hpp"
 
 namespace probecal::profile {
@@ -108,6 +109,25 @@ TEST(ProfileLevels, ReynoldsStressOfAKnownField) {
   EXPECT_NEAR(r->Tke(), 0.1, 1e-12);
   EXPECT_FALSE(
       ComputeReynoldsStress(std::span(e).first(5), std::span(n).first(5), std::span(u).first(5)));
+}
+
+TEST(ProfileLevels, SpectraFileHasTheReferenceLineAndTheProbeGain) {
+  FlightProfile p;
+  p.levels.resize(1);
+  for (auto& s : p.levels[0].spectra) {  // exactly -5/3 through 2 at 1 Hz
+    for (double f : {0.5, 1.0, 2.0, 4.0}) {
+      s.frequency_hz.push_back(f);
+      s.density.push_back(2.0 * std::pow(f, -5.0 / 3.0));
+    }
+  }
+  FrequencyResponse r;
+  r.natural_frequency_hz = 4.0;
+  r.damping_ratio = 0.5;
+  const std::string csv = output::WriteSpectraCsv(p, 0.5, 2.0, &r);
+  // The reference equals the spectrum; at f = f_n the gain of zeta 0.5 is 1 / (2 zeta)^2 = 1.
+  EXPECT_NE(csv.find("0,u1,4,0.198425,0.198425,1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("0,u3,0.5,6.3496,6.3496,"), std::string::npos) << csv;
+  EXPECT_EQ(output::WriteSpectraCsv(p, 0.5, 2.0).find("probe_power_gain"), std::string::npos);
 }
 
 }  // namespace

@@ -267,4 +267,50 @@ std::string WriteProfileCsv(const profile::FlightProfile& p) {
   return out;
 }
 
+std::string WriteSpectraCsv(const profile::FlightProfile& p, double lo, double hi,
+                            const FrequencyResponse* response) {
+  std::string out =
+      "level,component,frequency_hz,psd_m2_s-2_Hz-1,reference_minus_five_thirds_m2_s-2_Hz-1";
+  const bool gain = response != nullptr && std::isfinite(response->natural_frequency_hz) &&
+                    std::isfinite(response->damping_ratio);
+  if (gain) out += ",probe_power_gain_1";
+  out += '\n';
+  const double centre = std::sqrt(lo * hi);
+  char buffer[160];
+  for (std::size_t l = 0; l < p.levels.size(); ++l) {
+    for (int c = 0; c < 3; ++c) {
+      const auto& s = p.levels[l].spectra[static_cast<std::size_t>(c)];
+      // The density at the band's centre (log-log interpolation between the bins around it).
+      double anchor = kNaN;
+      for (std::size_t i = 1; i < s.size(); ++i) {
+        if (s.frequency_hz[i - 1] <= centre && s.frequency_hz[i] >= centre &&
+            s.density[i - 1] > 0.0 && s.density[i] > 0.0) {
+          const double w = std::log(centre / s.frequency_hz[i - 1]) /
+                           std::log(s.frequency_hz[i] / s.frequency_hz[i - 1]);
+          anchor = std::exp((1.0 - w) * std::log(s.density[i - 1]) + w * std::log(s.density[i]));
+        }
+      }
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const double f = s.frequency_hz[i];
+        const double ref = anchor * std::pow(f / centre, -5.0 / 3.0);
+        std::snprintf(buffer, sizeof buffer, "%zu,u%d,%.6g,%.6g,", l, c + 1, f, s.density[i]);
+        out += buffer;
+        if (std::isfinite(ref)) {
+          std::snprintf(buffer, sizeof buffer, "%.6g", ref);
+          out += buffer;
+        }
+        if (gain) {
+          const double r = f / response->natural_frequency_hz;
+          const double g = 1.0 / ((1.0 - r * r) * (1.0 - r * r) +
+                                  4.0 * response->damping_ratio * response->damping_ratio * r * r);
+          std::snprintf(buffer, sizeof buffer, ",%.6g", g);
+          out += buffer;
+        }
+        out += '\n';
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace probecal::output
