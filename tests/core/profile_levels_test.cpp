@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "probecal/core/output/profile_netcdf.hpp"
+#include "probecal/core/profile/flight_profile.hpp"
 #include "probecal/core/profile/level_statistics.hpp"
 
 namespace probecal::profile {
@@ -128,6 +129,60 @@ TEST(ProfileLevels, SpectraFileHasTheReferenceLineAndTheProbeGain) {
   EXPECT_NE(csv.find("0,u1,4,0.198425,0.198425,1\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find("0,u3,0.5,6.3496,6.3496,"), std::string::npos) << csv;
   EXPECT_EQ(output::WriteSpectraCsv(p, 0.5, 2.0).find("probe_power_gain"), std::string::npos);
+}
+
+TEST(ProfileLevels, GroundReferenceInFiveMinuteIntervals) {
+  // 20 Hz for 900 s from the west at 4 m/s, u3 = -0.5 u1; the last interval mostly missing.
+  flight::SonicSeries sonic;
+  for (int i = 0; i < 20 * 900; ++i) {
+    const double t = 1.0e9 + i / 20.0;
+    if (t - 1.0e9 > 650.0) continue;
+    const double f = (i % 2 == 0 ? 1.0 : -1.0) * 0.4;
+    sonic.time_unix_s.push_back(t);
+    sonic.u.push_back(4.0 + f);
+    sonic.v.push_back(0.0);
+    sonic.w.push_back(-0.5 * f);
+  }
+  auto r = ReferenceIntervals(sonic, 300.0);
+  ASSERT_TRUE(r) << r.error().ToString();
+  ASSERT_EQ(r->size(), 2U);  // 600-650 s holds less than half of its interval
+  for (const auto& i : *r) {
+    EXPECT_EQ(i.samples, 6000U);
+    EXPECT_NEAR(i.speed_mps, 4.0, 1e-9);
+    EXPECT_NEAR(i.from_direction_deg, 270.0, 1e-9);
+    EXPECT_NEAR(i.stress.u1u3, -0.08, 1e-9);
+    EXPECT_NEAR(i.stress.Tke(), 0.1, 1e-9);
+  }
+  EXPECT_DOUBLE_EQ((*r)[1].t0_unix_s - (*r)[0].t0_unix_s, 300.0);
+  EXPECT_FALSE(ReferenceIntervals(sonic, 0.0));
+}
+
+TEST(ProfileLevels, TwoAircraftAgreeWhereTheirLevelsOverlap) {
+  const auto level = [](double altitude, double speed, double from, double tke, double t0) {
+    LevelStatistics s;
+    s.level.altitude_mean_m = altitude;
+    s.level.t0_s = t0;
+    s.level.t1_s = t0 + 100.0;
+    s.speed_mps = speed;
+    s.from_direction_deg = from;
+    s.tke_m2_s2 = tke;
+    return s;
+  };
+  FlightProfile a, b;
+  a.levels = {level(50.0, 5.0, 350.0, 0.5, 0.0), level(100.0, 6.0, 0.0, 0.4, 200.0)};
+  b.levels = {level(52.0, 5.5, 10.0, 0.6, 30.0), level(140.0, 7.0, 0.0, 0.3, 230.0)};
+  const auto g = CompareAircraft(a, b);
+  ASSERT_EQ(g.size(), 1U);
+  EXPECT_EQ(g[0].altitude_a_m, 50.0);
+  EXPECT_EQ(g[0].altitude_b_m, 52.0);
+  EXPECT_NEAR(g[0].speed_difference_mps, 0.5, 1e-12);
+  EXPECT_NEAR(g[0].direction_difference_deg, 20.0, 1e-9);  // across north, wrapped
+  EXPECT_NEAR(g[0].tke_difference_m2_s2, 0.1, 1e-12);
+  EXPECT_NEAR(g[0].time_offset_s, 30.0, 1e-12);
+  const auto trend = TrendOverVisits(a.levels, 5.0);
+  ASSERT_EQ(trend.size(), 2U);
+  EXPECT_NEAR(trend[0].speed_mps, 5.0, 1e-9);
+  EXPECT_NEAR(trend[0].from_direction_deg, 350.0, 1e-9);
 }
 
 }  // namespace
