@@ -4,6 +4,7 @@ target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/bias_problem.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/objectives.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/staged.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/dt_stage.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/joint.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/bias_correction.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/evidence.cpp
