@@ -19,16 +19,6 @@ const bias_test::BiasedFlight& Orbit() {
   return f;
 }
 
-double WindRmse(const bias_test::BiasedFlight& f, const BiasParameters& b) {
-  auto wind = flight::ComputeFlightWind(f.config, f.aligned, f.calibration, b);
-  EXPECT_TRUE(wind) << wind.error().ToString();
-  if (!wind) return 1e9;
-  auto cmp = flight::CompareWithTruth(wind->wind, f.aligned, f.truth, 8.0);
-  EXPECT_TRUE(cmp) << cmp.error().ToString();
-  if (!cmp) return 1e9;
-  return std::max({cmp->east.rmse, cmp->north.rmse, cmp->up.rmse});
-}
-
 void Print(const char* what, const BiasCorrectionSummary& s, double rmse) {
   const auto& p = s.parameters;
   std::printf(
@@ -63,8 +53,8 @@ TEST(BiasCorrection, StagedRecoversPaperBiasesOnALaminarOrbit) {
   BiasCorrectionOptions o;
   auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
   ASSERT_TRUE(s) << s.error().ToString();
-  const double before = WindRmse(f, {});
-  const double after = WindRmse(f, s->parameters);
+  const double before = bias_test::WindRmse(f, {});
+  const double after = bias_test::WindRmse(f, s->parameters);
   Print("staged", *s, after);
   std::printf("uncorrected wind RMSE %.3f m/s\n", before);
   ExpectRecovered(*s, f.truth.biases);
@@ -83,7 +73,7 @@ TEST(BiasCorrection, JointAgreesAndReportsUncertaintiesThatCoverTheErrors) {
   o.method = BiasMethod::kJoint;
   auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
   ASSERT_TRUE(s) << s.error().ToString();
-  const double after = WindRmse(f, s->parameters);
+  const double after = bias_test::WindRmse(f, s->parameters);
   Print("joint", *s, after);
   ExpectRecovered(*s, f.truth.biases);
   EXPECT_LE(after, 0.1);
@@ -102,7 +92,7 @@ TEST(BiasCorrection, PaperLiteralOrderIsRunAndRecorded) {
   o.method = BiasMethod::kPaperLiteral;
   auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
   ASSERT_TRUE(s) << s.error().ToString();
-  Print("paper order", *s, WindRmse(f, s->parameters));
+  Print("paper order", *s, bias_test::WindRmse(f, s->parameters));
   EXPECT_EQ(s->stages.size(), 6u);
 }
 

@@ -21,18 +21,6 @@ const char* detail_name(int k) {
   return names[k];
 }
 
-double WindRmse(const bias_test::BiasedFlight& f, const BiasParameters& b, double t0, double t1) {
-  auto wind = flight::ComputeFlightWind(f.config, f.aligned, f.calibration, b);
-  EXPECT_TRUE(wind) << wind.error().ToString();
-  if (!wind) return 1e9;
-  auto cmp = flight::CompareWithTruth(wind->wind, f.aligned, f.truth, 8.0);
-  EXPECT_TRUE(cmp) << cmp.error().ToString();
-  if (!cmp) return 1e9;
-  (void)t0;
-  (void)t1;
-  return std::max({cmp->east.rmse, cmp->north.rmse, cmp->up.rmse});
-}
-
 // The truth's own band power at the orbit frequency over the segment (dB): the floor a perfect
 // correction reaches (turbulence has energy at the orbit's scale too).
 double TruthOrbitDb(const bias_test::BiasedFlight& f, const BiasCorrectionSummary& s) {
@@ -99,7 +87,7 @@ std::vector<Outcome> RunScenario(const char* name, const sim::FlightSimulationOp
   const auto f = bias_test::SimulateAligned(options, name);
   EXPECT_TRUE(f.ok);
   if (!f.ok) return out;
-  const double before = WindRmse(f, {}, 0, 0);
+  const double before = bias_test::WindRmse(f, {});
   for (BiasMethod m : methods) {
     o.method = m;
     auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
@@ -108,7 +96,7 @@ std::vector<Outcome> RunScenario(const char* name, const sim::FlightSimulationOp
     Outcome r;
     r.summary = *s;
     r.rmse_before = before;
-    r.rmse_after = WindRmse(f, s->parameters, 0, 0);
+    r.rmse_after = bias_test::WindRmse(f, s->parameters);
     r.truth_db = TruthOrbitDb(f, *s);
     const auto x = ToArray(s->parameters);
     const auto& t = f.truth.biases;

@@ -7,6 +7,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <string>
 
@@ -65,6 +67,17 @@ inline BiasedFlight SimulateAligned(const sim::FlightSimulationOptions& options,
   out.ok = true;
   std::filesystem::remove_all(dir);
   return out;
+}
+
+// The corrected wind's RMSE against the truth (the largest of the three components).
+inline double WindRmse(const BiasedFlight& f, const flight::BiasParameters& b) {
+  auto wind = flight::ComputeFlightWind(f.config, f.aligned, f.calibration, b);
+  EXPECT_TRUE(wind) << wind.error().ToString();
+  if (!wind) return 1e9;
+  auto cmp = flight::CompareWithTruth(wind->wind, f.aligned, f.truth, 8.0);
+  EXPECT_TRUE(cmp) << cmp.error().ToString();
+  if (!cmp) return 1e9;
+  return std::max({cmp->east.rmse, cmp->north.rmse, cmp->up.rmse});
 }
 
 // A laminar orbit with sensor noise and the airspeed changes the INS check needs.
