@@ -17,8 +17,8 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "probecal/calibration/replay_probe.hpp"
 #include "probecal/calibration/sweep_runner.hpp"
+#include "probecal/calibration/sweep_setup.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "store_support.hpp"
 
@@ -28,44 +28,7 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnInterrupt(int /*signal*/) { g_interrupted = true; }
 
-struct SweepSetup {
-  calibration::SweepPlan plan;
-  traverse::RigConfig rig;
-  bool simulated = false;
-  std::uint64_t seed = 1;
-  std::string sim_probe;  // PCF file of the simulated probe; empty: hemisphere
-  double sim_q_pa = 600.0;
-};
-
-nlohmann::json Conditions(const SweepSetup& s) {
-  return {{"simulated", s.simulated},
-          {"seed", s.seed},
-          {"sim_probe", s.sim_probe},
-          {"sim_q_pa", s.sim_q_pa},
-          {"rig", nlohmann::json::parse(traverse::WriteRigConfig(s.rig))}};
-}
-
-Result<SweepSetup> SetupFromRecord(const calibration::SweepRecord& r) {
-  SweepSetup s;
-  const std::string where = "sweep " + std::to_string(r.id);
-  auto plan = calibration::ParseSweepPlan(r.plan_json, where + " plan");
-  if (!plan) return std::unexpected(plan.error());
-  s.plan = *plan;
-  nlohmann::json c;
-  try {
-    c = nlohmann::json::parse(r.conditions_json);
-    s.simulated = c.at("simulated").get<bool>();
-    s.seed = c.at("seed").get<std::uint64_t>();
-    s.sim_probe = c.at("sim_probe").get<std::string>();
-    s.sim_q_pa = c.at("sim_q_pa").get<double>();
-  } catch (const nlohmann::json::exception& e) {
-    return MakeError(ErrorCode::kParse, where + ": stored conditions unreadable: " + e.what());
-  }
-  auto rig = traverse::ParseRigConfig(c["rig"].dump(), where + " rig");
-  if (!rig) return std::unexpected(rig.error());
-  s.rig = *rig;
-  return s;
-}
+using calibration::SweepSetup;
 
 void PrintPreview(const calibration::SweepPreview& p) {
   std::printf("points %d (grid %d, reference re-visits %d, validation %d)\n", p.points,
@@ -155,29 +118,20 @@ int RunSweep(const QStringList& arguments) {
       return Fail("sweep", MakeError(ErrorCode::kInvalidArgument, what).error());
     }
     record = *r;
-    auto s = SetupFromRecord(record);
+    auto s = calibration::SweepSetupFromRecord(record);
     if (!s) return Fail("sweep", s.error());
     setup = *s;
   }
   auto points = points_for(setup);
   if (!points) return Fail("sweep", points.error());
   if (!resume) {
-    auto probe = store->FindProbe(parser.value(QStringLiteral("probe")).toStdString());
-    if (!probe) {
-      Error e = probe.error();
-      e.message += " (add it with: probecal probe add NAME)";
-      return Fail("sweep", e);
+    auto created = calibration::CreateSweepRecord(
+        *store, setup, parser.value(QStringLiteral("probe")).toStdString(),
+        static_cast<int>(points->size()));
+    if (!created) {
+      const bool usage = created.error().code == ErrorCode::kInvalidArgument;
+      return Fail("sweep", created.error(), usage ? kExitBadInput : kExitFailure);
     }
-    auto rig_id = store->AddRigConfig(setup.rig.name, traverse::WriteRigConfig(setup.rig));
-    if (!rig_id) return Fail("sweep", rig_id.error(), kExitFailure);
-    record.probe_id = probe->id;
-    record.rig_config_id = *rig_id;
-    record.plan_json = calibration::WriteSweepPlan(setup.plan);
-    record.conditions_json = Conditions(setup).dump();
-    record.source = setup.simulated ? "simulated rig" : "rig";
-    record.planned_points = static_cast<int>(points->size());
-    auto created = store->CreateSweep(record);
-    if (!created) return Fail("sweep", created.error(), kExitFailure);
     record = *created;
   }
   const bool json = parser.isSet(QStringLiteral("json"));
@@ -192,17 +146,11 @@ int RunSweep(const QStringList& arguments) {
   traverse::RigConfig effective = setup.rig;
   if (setup.simulated) {
     clock = std::make_shared<VirtualClock>();
-    traverse::SimulatedRigOptions o;
-    o.rig = setup.rig;
-    o.tunnel.seed = setup.seed;
-    o.tunnel.dynamic_pressure_pa = setup.sim_q_pa;
-    if (!setup.sim_probe.empty()) {
-      auto probe = calibration::ReplayProbeFromPcf(setup.sim_probe);
-      if (!probe) return Fail("sweep", probe.error());
-      o.probe = *probe;
+    auto started = calibration::StartSimulatedRig(setup, clock);
+    if (!started) {
+      const bool usage = started.error().code != ErrorCode::kIo;
+      return Fail("sweep", started.error(), usage ? kExitBadInput : kExitFailure);
     }
-    auto started = traverse::SimulatedRig::Start(o, clock);
-    if (!started) return Fail("sweep", started.error(), kExitFailure);
     sim = std::move(*started);
     effective = sim->config();
   } else {

@@ -14,6 +14,7 @@ add_library(probecal_calibration
   src/pressure_table.cpp
   src/report_json.cpp
   src/survey.cpp
+  src/library_fit.cpp
 )
 add_library(probecal::calibration ALIAS probecal_calibration)
 target_include_directories(probecal_calibration PUBLIC
@@ -27,3 +28,4 @@ probecal_target_defaults(probecal_calibration)
 add_subdirectory(src/store)   # SQLite probe library
 add_subdirectory(src/export)  # CSV / MATLAB export and import, version comparison
 add_subdirectory(src/sweep)   # sweep plans, runner, reduction
+add_subdirectory(src/session) # the rig on its device thread (GUI), sweep setup

@@ -109,11 +109,15 @@ class Runner {
 
   // A whole scan (start, read, stop).
   Result<traverse::RigSamples> Sample(double seconds) {
-    return traverse::SampleRig(rig_, seconds, control_.token());
+    return Observed(traverse::SampleRig(rig_, seconds, control_.token()));
   }
   // A stretch of the scan that Settle and Dwell run within (see Settle).
   Result<traverse::RigSamples> Read(double seconds) {
-    return traverse::ReadSamples(rig_, seconds, control_.token());
+    return Observed(traverse::ReadSamples(rig_, seconds, control_.token()));
+  }
+  Result<traverse::RigSamples> Observed(Result<traverse::RigSamples> samples) {
+    if (samples && hooks_.on_samples) hooks_.on_samples(*samples);
+    return samples;
   }
 
   Status Zero(ZeroReading::When when) {

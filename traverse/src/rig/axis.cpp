@@ -75,6 +75,7 @@ Status Axis::Configure() {
 }
 
 Status Axis::Home(std::stop_token stop) {
+  if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   homed_ = false;
   if (auto ok = controller_->Home(config_.motor); !ok) return ok;
   const double travel_steps = config_.home_travel_deg * config_.steps_per_degree;
@@ -87,6 +88,7 @@ Status Axis::Home(std::stop_token stop) {
 }
 
 Status Axis::MoveTo(double deg, std::stop_token stop) {
+  if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   if (!homed_) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
                                  "axis " + config_.name + ": not homed; home before moving",
@@ -161,6 +163,7 @@ Status Axis::WaitForStandstill(std::int64_t target, double planned_s, int direct
       return std::unexpected(Fault("stopped at " + std::to_string(st->position_steps) +
                                    " steps, commanded " + std::to_string(target)));
     }
+    if (EmergencyStopLatched()) return KillForEmergencyStop();
     if (stop.stop_requested()) return StopAndSettle();
     if (clock_->Now() > deadline) {
       (void)controller_->Kill();
@@ -198,6 +201,22 @@ Status Axis::StopAndSettle() {
   return std::unexpected(Error{ErrorCode::kCancelled,
                                "axis " + config_.name + ": stopped on request",
                                std::string(controller_->port()), 0, -1});
+}
+
+Status Axis::KillForEmergencyStop() {
+  homed_ = false;
+  if (auto ok = controller_->Kill(); !ok) return ok;
+  return std::unexpected(
+      Error{ErrorCode::kCancelled,
+            "axis " + config_.name + ": emergency stop (motors killed; home again)",
+            std::string(controller_->port()), 0, -1});
+}
+
+Status Axis::RefuseIfEmergencyStopped() const {
+  if (!EmergencyStopLatched()) return {};
+  return std::unexpected(Error{
+      ErrorCode::kCancelled, "axis " + config_.name + ": emergency stop latched; release it first",
+      std::string(controller_->port()), 0, -1});
 }
 
 Result<AxisStatus> Axis::QueryStatus() {

@@ -32,6 +32,11 @@ Status PitchYawTraverse::Guard(Status outcome) {
   if (outcome) return outcome;
   const Error& e = outcome.error();
   // Refused requests and operator stops are not faults: nothing moved that should not have.
+  if (estop_ && estop_->latched()) {  // the controller killed every motor
+    pitch_.MarkUnhomed();
+    yaw_.MarkUnhomed();
+    return outcome;
+  }
   if (e.code == ErrorCode::kInvalidArgument || e.code == ErrorCode::kCancelled) return outcome;
   (void)controller_->Stop();
   pitch_.MarkUnhomed();
@@ -74,6 +79,12 @@ Status PitchYawTraverse::MoveToFlow(double alpha_deg, double beta_deg, std::stop
 }
 
 Status PitchYawTraverse::Stop() { return controller_->Stop(); }
+
+void PitchYawTraverse::SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop) {
+  estop_ = estop;
+  pitch_.SetEmergencyStop(estop);
+  yaw_.SetEmergencyStop(std::move(estop));
+}
 
 Result<TraverseStatus> PitchYawTraverse::QueryStatus() {
   TraverseStatus s;

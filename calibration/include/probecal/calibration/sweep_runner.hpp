@@ -60,6 +60,8 @@ struct SweepHooks {
   std::function<void(int index)> begin_point;
   // Progress and points; called on the runner's thread.
   std::function<void(const SweepEvent&)> on_event;
+  // Every stretch of converted samples as it is read (live plots); on the runner's thread.
+  std::function<void(const traverse::RigSamples&)> on_samples;
 };
 
 struct SweepRunSummary {

@@ -11,6 +11,7 @@
 
 #include "probecal/core/clock.hpp"
 #include "probecal/core/error.hpp"
+#include "probecal/traverse/emergency_stop.hpp"
 #include "probecal/traverse/motion_controller.hpp"
 
 namespace probecal::traverse {
@@ -67,6 +68,8 @@ class Axis {
   Result<AxisStatus> QueryStatus();
   [[nodiscard]] bool homed() const { return homed_; }
   void MarkUnhomed() { homed_ = false; }
+  // The emergency stop this axis obeys (emergency_stop.hpp); none by default.
+  void SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop) { estop_ = std::move(estop); }
 
  private:
   // Moves to `steps` and waits until the motor stands there; `what` names the move in errors.
@@ -76,12 +79,17 @@ class Axis {
                            std::stop_token stop);
   // Decelerating stop on request, then waits (bounded) for standstill; returns kCancelled.
   Status StopAndSettle();
+  // Kills the motors at once (emergency stop); returns kCancelled naming the emergency stop.
+  Status KillForEmergencyStop();
+  [[nodiscard]] bool EmergencyStopLatched() const { return estop_ && estop_->latched(); }
+  Status RefuseIfEmergencyStopped() const;
   Error Fault(const std::string& message) const;
 
   AxisConfig config_;
   MotionController* controller_;
   std::shared_ptr<Clock> clock_;
   bool homed_ = false;
+  std::shared_ptr<const EmergencyStop> estop_;
 };
 
 }  // namespace probecal::traverse

@@ -4,7 +4,8 @@
 //  - a fault of any kind (limit hit, stall, lost or garbled reply, controller reset, disconnect)
 //    stops both axes, marks both unhomed (their step counts can no longer be trusted) and is
 //    returned once, with the port named; later moves are refused until the traverse is homed;
-//  - Stop requests (std::stop_token) decelerate the move in progress.
+//  - Stop requests (std::stop_token) decelerate the move in progress; with the emergency stop
+//    latched they kill it (see emergency_stop.hpp).
 // Axes move one after the other (pitch, then yaw), so a fault always concerns one known move.
 #pragma once
 
@@ -15,6 +16,7 @@
 #include "probecal/core/clock.hpp"
 #include "probecal/core/error.hpp"
 #include "probecal/traverse/axis.hpp"
+#include "probecal/traverse/emergency_stop.hpp"
 #include "probecal/traverse/motion_controller.hpp"
 #include "probecal/traverse/traverse_kinematics.hpp"
 
@@ -49,6 +51,9 @@ class PitchYawTraverse {
   // Decelerating stop of both axes (for a traverse left moving; moves in progress on this object
   // are stopped through their stop_token).
   Status Stop();
+  // The operator's emergency stop (emergency_stop.hpp): while latched, a move in progress is
+  // killed at its next poll and new moves are refused; afterwards both axes need homing.
+  void SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop);
   Result<TraverseStatus> QueryStatus();
 
   [[nodiscard]] const TraverseConfig& config() const { return config_; }
@@ -66,6 +71,7 @@ class PitchYawTraverse {
   Axis pitch_;
   Axis yaw_;
   std::optional<Error> halt_;
+  std::shared_ptr<const EmergencyStop> estop_;
 };
 
 }  // namespace probecal::traverse
