@@ -1,5 +1,5 @@
 # probecal: five-hole-probe calibration workstation and UAS wind pipeline.
-# One library target per folder; dependencies go one way: core <- traverse <- calibration <- app.
+# One library target per folder; dependencies go one way: core <- traverse <- calibration <- ui <- app.
 cmake_minimum_required(VERSION 3.25)
 project(probecal VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Five-hole probe calibration and UAS wind processing")
@@ -28,6 +28,7 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
 add_subdirectory(core)
 add_subdirectory(traverse)
 add_subdirectory(calibration)
+add_subdirectory(ui)
 add_subdirectory(app)
 
 if(PROBECAL_BUILD_TESTS)

@@ -1,4 +1,5 @@
-# The `probecal` executable. No window yet: subcommands run headless on QCoreApplication.
+# The `probecal` executable: the workstation window with no command, headless subcommands on
+# QCoreApplication otherwise.
 add_executable(probecal
   main.cpp
   cli_support.cpp
@@ -10,6 +11,7 @@ add_executable(probecal
   cmd_flight.cpp
   cmd_flight_correct.cpp
   cmd_flight_profile.cpp
+  cmd_gui.cpp
   flight_support.cpp
   flight_evidence.cpp
   cmd_log.cpp
@@ -23,7 +25,7 @@ add_executable(probecal
   fit_options.cpp
   store_support.cpp
 )
-target_link_libraries(probecal PRIVATE probecal::calibration probecal::traverse
+target_link_libraries(probecal PRIVATE probecal::ui probecal::calibration probecal::traverse
                                        probecal::core Qt6::Core
                                        nlohmann_json::nlohmann_json)
 target_compile_definitions(probecal PRIVATE PROBECAL_VERSION="${PROJECT_VERSION}")

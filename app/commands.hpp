@@ -6,6 +6,7 @@
 
 namespace probecal::app {
 
+int RunGui(int argc, char** argv);  // QApplication: takes the process arguments
 int RunFit(const QStringList& arguments);
 int RunApply(const QStringList& arguments);
 int RunSurvey(const QStringList& arguments);

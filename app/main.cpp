@@ -1,9 +1,10 @@
-// probecal: five-hole-probe calibration workstation. This build is headless: every function is a
-// subcommand on QCoreApplication (the GUI arrives with probecal::ui).
+// probecal: five-hole-probe calibration workstation. With no command (or `gui`) it opens the main
+// window (QApplication); every other function is a subcommand on QCoreApplication, headless.
 #include <QCoreApplication>
 #include <QStringList>
 
 #include <cstdio>
+#include <string_view>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -11,9 +12,12 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: probecal <command> [options]   (probecal <command> --help for its options)\n"
+    "usage: probecal [<command>] [options]   (probecal <command> --help for its options)\n"
+    "\n"
+    "With no command: the workstation window (probecal gui [--db LIBRARY.db]).\n"
     "\n"
     "commands:\n"
+    "  gui         the workstation window (Rig, Sweep, Fit panels)\n"
     "  fit         fit a probe calibration from Aeroprobe PCF files and validate it\n"
     "  apply       apply a calibration file to a table of hole pressures\n"
     "  survey      fit and validate every PCF file below a folder; fleet statistics\n"
@@ -35,16 +39,17 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 1 || std::string_view(argv[1]) == "gui") return probecal::app::RunGui(argc, argv);
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName(QStringLiteral("probecal"));
   QCoreApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));
   const QStringList args = QCoreApplication::arguments().mid(1);
   const QString command = args.value(0);
   using namespace probecal::app;
-  if (command.isEmpty() || command == QStringLiteral("--help") || command == QStringLiteral("-h") ||
+  if (command == QStringLiteral("--help") || command == QStringLiteral("-h") ||
       command == QStringLiteral("help")) {
-    std::fputs(kUsage, command.isEmpty() ? stderr : stdout);
-    return command.isEmpty() ? kExitBadInput : kExitOk;
+    std::fputs(kUsage, stdout);
+    return kExitOk;
   }
   if (command == QStringLiteral("version") || command == QStringLiteral("--version")) {
     std::printf("probecal %s\n", PROBECAL_VERSION);

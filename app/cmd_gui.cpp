@@ -1,0 +1,53 @@
+// `probecal` with no command (or `probecal gui [--db LIBRARY.db]`): the desktop workstation.
+// Needs a display (X11/Wayland) or QT_QPA_PLATFORM=offscreen; without either it says so and
+// exits instead of aborting inside Qt.
+#include <QApplication>
+#include <QCommandLineParser>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "probecal/ui/main_window.hpp"
+
+namespace probecal::app {
+
+namespace {
+
+bool HaveDisplay() {
+  for (const char* v : {"QT_QPA_PLATFORM", "DISPLAY", "WAYLAND_DISPLAY"}) {
+    const char* value = std::getenv(v);
+    if (value != nullptr && *value != '\0') return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int RunGui(int argc, char** argv) {
+  if (!HaveDisplay()) {
+    std::fputs(
+        "probecal: no display for the workstation (DISPLAY/WAYLAND_DISPLAY unset); run a command "
+        "(probecal --help) or set QT_QPA_PLATFORM=offscreen\n",
+        stderr);
+    return kExitBadInput;
+  }
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("probecal"));
+  QApplication::setOrganizationName(QStringLiteral("probecal"));
+  QApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral("The probecal workstation (Qt GUI)."));
+  parser.addOption({QStringLiteral("db"), QStringLiteral("Probe library (SQLite)."),
+                    QStringLiteral("LIBRARY.db")});
+  QStringList args = QApplication::arguments().mid(1);
+  if (args.value(0) != QStringLiteral("gui")) args.prepend(QStringLiteral("gui"));
+  int code = 0;
+  if (!ParseOrExplain(parser, args, code)) return code;
+  ui::MainWindow window(parser.value(QStringLiteral("db")));
+  window.show();
+  return QApplication::exec();
+}
+
+}  // namespace probecal::app

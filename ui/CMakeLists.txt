@@ -1,0 +1,34 @@
+# probecal::ui: the desktop workstation's widgets (Qt Widgets + QCustomPlot). The only library
+# that knows about widgets; it reaches devices only through calibration's RigSession, whose
+# callbacks arrive here as queued signals. The report renderer (reports/) draws the same plots
+# into PDF pages headless (QT_QPA_PLATFORM=offscreen).
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets PrintSupport Concurrent)
+find_package(QCustomPlotQt6 REQUIRED)
+
+add_library(probecal_ui
+  src/plot_view.cpp
+  src/live_trace_plot.cpp
+  src/rig_controller.cpp
+  src/rig_panel.cpp
+  src/sweep_panel.cpp
+  src/sweep_panel_run.cpp
+  src/sweep_panel_plots.cpp
+  src/fit_panel.cpp
+  src/error_map.cpp
+  src/main_window.cpp
+  include/probecal/ui/plot_view.hpp
+  include/probecal/ui/live_trace_plot.hpp
+  include/probecal/ui/rig_controller.hpp
+  include/probecal/ui/rig_panel.hpp
+  include/probecal/ui/sweep_panel.hpp
+  include/probecal/ui/fit_panel.hpp
+  include/probecal/ui/main_window.hpp
+)
+add_library(probecal::ui ALIAS probecal_ui)
+set_target_properties(probecal_ui PROPERTIES AUTOMOC ON)
+target_include_directories(probecal_ui PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(probecal_ui
+  PUBLIC probecal::calibration Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6
+  PRIVATE probecal::core Qt6::PrintSupport Qt6::Concurrent)
+probecal_target_defaults(probecal_ui)

@@ -1,0 +1,47 @@
+// The workstation's main window: one tab per panel (Rig, Sweep, Fit, ...) around one rig
+// controller and one probe library. Settings (last rig, simulated or not, library, probe,
+// window geometry) persist with QSettings. On first start, with no rig configured, the Rig panel
+// offers the simulated rig.
+#pragma once
+
+#include <QMainWindow>
+
+class QTabWidget;
+
+namespace probecal::ui {
+
+class FitPanel;
+class RigController;
+class RigPanel;
+class SweepPanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  // store_path empty: the library of the settings, else the default library.
+  explicit MainWindow(const QString& store_path = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  [[nodiscard]] RigController* rig() const { return rig_; }
+  [[nodiscard]] RigPanel* rigPanel() const { return rig_panel_; }
+  [[nodiscard]] SweepPanel* sweepPanel() const { return sweep_panel_; }
+  [[nodiscard]] FitPanel* fitPanel() const { return fit_panel_; }
+  [[nodiscard]] QTabWidget* tabs() const { return tabs_; }
+  [[nodiscard]] QString storePath() const { return store_path_; }
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void SaveSettings() const;
+
+  QString store_path_;
+  RigController* rig_;
+  QTabWidget* tabs_;
+  RigPanel* rig_panel_;
+  SweepPanel* sweep_panel_;
+  FitPanel* fit_panel_;
+};
+
+}  // namespace probecal::ui

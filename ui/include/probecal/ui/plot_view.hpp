@@ -1,0 +1,29 @@
+// Every plot of the workstation: a QCustomPlot that can be zoomed (wheel) and panned (drag),
+// reset to its data, and exported as PNG or PDF from its context menu or from code (the reports
+// and the screenshots use the same path).
+#pragma once
+
+#include <QString>
+
+#include "probecal/core/error.hpp"
+#include "probecal/ui/qcustomplot.hpp"
+
+namespace probecal::ui {
+
+class PlotView : public QCustomPlot {
+  Q_OBJECT
+
+ public:
+  explicit PlotView(QWidget* parent = nullptr);
+
+  // PNG or PDF by the file's suffix; width/height 0: the widget's size (PDF in points).
+  Status exportTo(const QString& path, int width = 0, int height = 0);
+  // Rescales every axis to its data (the "reset view" of the menu).
+  void resetView();
+
+ protected:
+  void contextMenuEvent(QContextMenuEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+};
+
+}  // namespace probecal::ui

@@ -1,0 +1,63 @@
+// The Rig panel: open a rig from its configuration (or the simulated rig, with a SIMULATED
+// badge), connect, home, jog either axis, live positions with homed and limit state, and the
+// emergency stop, which works whatever is running (it latches; Release re-arms, then home).
+// With no rig configured yet it offers the simulated rig, so a newcomer can sweep at once.
+#pragma once
+
+#include <QWidget>
+
+#include "probecal/calibration/rig_session.hpp"
+
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+
+namespace probecal::ui {
+
+class RigController;
+
+class RigPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  RigPanel(RigController* rig, QWidget* parent = nullptr);
+
+  // The rig configuration file (empty: the default simulated rig).
+  void setConfigPath(const QString& path);
+  [[nodiscard]] QString configPath() const;
+  void setSimulated(bool simulated);
+  // Opens the rig as the panel is set up; false (and the error shown) when it failed.
+  bool openRig();
+  [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
+  [[nodiscard]] QString lastError() const { return last_error_; }
+
+ Q_SIGNALS:
+  void rigOpened(const QString& description);
+
+ private:
+  void OnStatus(const probecal::calibration::RigSnapshot& snapshot);
+  void OnJobFinished(const QString& job, bool ok, const QString& message);
+  void ShowError(const QString& message);
+  void UpdateEnabled();
+
+  RigController* rig_;
+  QLineEdit* config_path_;
+  QCheckBox* simulated_;
+  QLabel* badge_;
+  QLabel* first_start_;
+  QPushButton* open_;
+  QPushButton* connect_;
+  QPushButton* home_;
+  QDoubleSpinBox* jog_step_;
+  QLabel* pitch_;
+  QLabel* yaw_;
+  QLabel* state_;
+  QLabel* message_;
+  QPushButton* estop_;
+  QPushButton* release_;
+  QString last_error_;
+};
+
+}  // namespace probecal::ui

@@ -1,0 +1,82 @@
+#include "probecal/ui/main_window.hpp"
+
+#include <QCloseEvent>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
+
+#include "probecal/calibration/probe_store.hpp"
+#include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/rig_controller.hpp"
+#include "probecal/ui/rig_panel.hpp"
+#include "probecal/ui/sweep_panel.hpp"
+
+namespace probecal::ui {
+
+MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow(parent) {
+  QSettings settings;
+  store_path_ = store_path;
+  if (store_path_.isEmpty()) store_path_ = settings.value(QStringLiteral("library/path")).toString();
+  if (store_path_.isEmpty()) {
+    store_path_ = QString::fromStdString(calibration::ProbeStore::DefaultPath().string());
+  }
+  setWindowTitle(tr("probecal - %1").arg(store_path_));
+  rig_ = new RigController(this);
+  tabs_ = new QTabWidget(this);
+  rig_panel_ = new RigPanel(rig_, this);
+  sweep_panel_ = new SweepPanel(rig_, this);
+  fit_panel_ = new FitPanel(this);
+  tabs_->addTab(rig_panel_, tr("Rig"));
+  tabs_->addTab(sweep_panel_, tr("Sweep"));
+  tabs_->addTab(fit_panel_, tr("Fit"));
+  setCentralWidget(tabs_);
+
+  rig_panel_->setConfigPath(settings.value(QStringLiteral("rig/config")).toString());
+  if (settings.contains(QStringLiteral("rig/simulated"))) {
+    rig_panel_->setSimulated(settings.value(QStringLiteral("rig/simulated")).toBool());
+  }
+  sweep_panel_->setStorePath(store_path_);
+  fit_panel_->setStorePath(store_path_);
+  const QString probe = settings.value(QStringLiteral("sweep/probe")).toString();
+  if (!probe.isEmpty()) {
+    sweep_panel_->setProbeName(probe);
+    fit_panel_->setProbeName(probe);
+  }
+  connect(rig_panel_, &RigPanel::rigOpened, this, [this](const QString& name) {
+    statusBar()->showMessage(tr("rig %1 open").arg(name));
+  });
+  connect(sweep_panel_, &SweepPanel::sweepFinished, this, [this](qint64 id, bool complete) {
+    statusBar()->showMessage(complete ? tr("sweep %1 complete").arg(id)
+                                      : tr("sweep %1 did not complete").arg(id));
+    fit_panel_->setStorePath(store_path_);
+    fit_panel_->setProbeName(sweep_panel_->probeName());
+  });
+  connect(fit_panel_, &FitPanel::calibrationStored, this, [this](const QString& p, int v) {
+    statusBar()->showMessage(tr("%1: calibration version %2 stored").arg(p).arg(v));
+  });
+  resize(1280, 800);
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  tabs_->setCurrentIndex(settings.value(QStringLiteral("window/tab"), 0).toInt());
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::SaveSettings() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("library/path"), store_path_);
+  settings.setValue(QStringLiteral("rig/config"), rig_panel_->configPath());
+  settings.setValue(QStringLiteral("rig/simulated"), rig_->simulated());
+  settings.setValue(QStringLiteral("sweep/probe"), sweep_panel_->probeName());
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  settings.setValue(QStringLiteral("window/tab"), tabs_->currentIndex());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  SaveSettings();
+  rig_->close();  // aborts what runs, joins the device thread
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace probecal::ui

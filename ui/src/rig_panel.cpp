@@ -1,0 +1,227 @@
+#include "probecal/ui/rig_panel.hpp"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include "probecal/traverse/simulated_rig.hpp"
+#include "probecal/ui/rig_controller.hpp"
+
+namespace probecal::ui {
+namespace {
+
+QString AxisText(const traverse::AxisStatus& a) {
+  QString s = QStringLiteral("%1 deg").arg(a.position_deg, 0, 'f', 3);
+  s += a.homed ? QStringLiteral("  homed") : QStringLiteral("  NOT HOMED");
+  if (a.moving) s += QStringLiteral("  moving");
+  if (a.limit_negative) s += QStringLiteral("  LIMIT -");
+  if (a.limit_positive) s += QStringLiteral("  LIMIT +");
+  return s;
+}
+
+}  // namespace
+
+RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(rig) {
+  auto* layout = new QVBoxLayout(this);
+  first_start_ = new QLabel(
+      tr("No rig is configured yet. Try the <b>simulated rig</b>: it speaks the real protocols "
+         "and runs in virtual time, so a whole sweep takes seconds."),
+      this);
+  first_start_->setWordWrap(true);
+  first_start_->setVisible(false);
+  layout->addWidget(first_start_);
+
+  auto* open_box = new QGroupBox(tr("Rig"), this);
+  auto* form = new QFormLayout(open_box);
+  auto* path_row = new QHBoxLayout;
+  config_path_ = new QLineEdit(this);
+  config_path_->setPlaceholderText(tr("rig configuration (JSON); empty: default simulated rig"));
+  auto* browse = new QPushButton(tr("Browse..."), this);
+  path_row->addWidget(config_path_);
+  path_row->addWidget(browse);
+  form->addRow(tr("Configuration"), path_row);
+  auto* open_row = new QHBoxLayout;
+  simulated_ = new QCheckBox(tr("Simulated rig (virtual time)"), this);
+  open_ = new QPushButton(tr("Open rig"), this);
+  badge_ = new QLabel(tr("SIMULATED"), this);
+  badge_->setStyleSheet(QStringLiteral(
+      "QLabel { background: #f0c000; color: black; font-weight: bold; padding: 2px 8px; }"));
+  badge_->setVisible(false);
+  open_row->addWidget(simulated_);
+  open_row->addWidget(open_);
+  open_row->addWidget(badge_);
+  open_row->addStretch();
+  form->addRow(QString(), open_row);
+  layout->addWidget(open_box);
+
+  auto* motion = new QGroupBox(tr("Traverse"), this);
+  auto* grid = new QGridLayout(motion);
+  connect_ = new QPushButton(tr("Connect"), this);
+  home_ = new QPushButton(tr("Home"), this);
+  jog_step_ = new QDoubleSpinBox(this);
+  jog_step_->setRange(0.01, 20.0);
+  jog_step_->setValue(1.0);
+  jog_step_->setSuffix(tr(" deg"));
+  grid->addWidget(connect_, 0, 0);
+  grid->addWidget(home_, 0, 1);
+  grid->addWidget(new QLabel(tr("Jog step"), this), 0, 2);
+  grid->addWidget(jog_step_, 0, 3);
+  pitch_ = new QLabel(tr("-"), this);
+  yaw_ = new QLabel(tr("-"), this);
+  const struct {
+    const char* name;
+    calibration::StageAxis axis;
+    QLabel* label;
+  } axes[] = {{"Pitch", calibration::StageAxis::kPitch, pitch_},
+              {"Yaw", calibration::StageAxis::kYaw, yaw_}};
+  int row = 1;
+  for (const auto& a : axes) {
+    auto* minus = new QPushButton(QStringLiteral("%1 -").arg(tr(a.name)), this);
+    auto* plus = new QPushButton(QStringLiteral("%1 +").arg(tr(a.name)), this);
+    minus->setObjectName(QStringLiteral("jog_%1_minus").arg(QString::fromLatin1(a.name).toLower()));
+    plus->setObjectName(QStringLiteral("jog_%1_plus").arg(QString::fromLatin1(a.name).toLower()));
+    grid->addWidget(minus, row, 0);
+    grid->addWidget(plus, row, 1);
+    grid->addWidget(a.label, row, 2, 1, 2);
+    const auto axis = a.axis;
+    connect(minus, &QPushButton::clicked, this, [this, axis] {
+      if (rig_->session()) rig_->session()->Jog(axis, -jog_step_->value());
+    });
+    connect(plus, &QPushButton::clicked, this, [this, axis] {
+      if (rig_->session()) rig_->session()->Jog(axis, jog_step_->value());
+    });
+    ++row;
+  }
+  state_ = new QLabel(this);
+  grid->addWidget(state_, row, 0, 1, 4);
+  layout->addWidget(motion);
+
+  auto* stop_row = new QHBoxLayout;
+  estop_ = new QPushButton(tr("EMERGENCY STOP"), this);
+  estop_->setObjectName(QStringLiteral("emergency_stop"));
+  estop_->setMinimumHeight(64);
+  estop_->setStyleSheet(QStringLiteral(
+      "QPushButton { background: #c00000; color: white; font-size: 18px; font-weight: bold; }"));
+  release_ = new QPushButton(tr("Release e-stop"), this);
+  stop_row->addWidget(estop_, 3);
+  stop_row->addWidget(release_, 1);
+  layout->addLayout(stop_row);
+  message_ = new QLabel(this);
+  message_->setWordWrap(true);
+  layout->addWidget(message_);
+  layout->addStretch();
+
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Rig configuration"), QString(),
+                                                      tr("Rig configuration (*.json)"));
+    if (!path.isEmpty()) config_path_->setText(path);
+  });
+  connect(open_, &QPushButton::clicked, this, [this] { openRig(); });
+  connect(connect_, &QPushButton::clicked, this, [this] {
+    if (rig_->session()) rig_->session()->Connect();
+  });
+  connect(home_, &QPushButton::clicked, this, [this] {
+    if (rig_->session()) rig_->session()->Home();
+  });
+  // Direct call (not queued): the session latches and cancels from this thread at once.
+  connect(estop_, &QPushButton::pressed, this, [this] {
+    if (rig_->session()) rig_->session()->EmergencyStop();
+    message_->setText(tr("EMERGENCY STOP latched: motors killed. Release, then home."));
+  });
+  connect(release_, &QPushButton::clicked, this, [this] {
+    if (rig_->session()) rig_->session()->ReleaseEmergencyStop();
+    message_->setText(tr("Emergency stop released; home the traverse before moving."));
+  });
+  connect(rig_, &RigController::statusChanged, this, &RigPanel::OnStatus);
+  connect(rig_, &RigController::jobFinished, this, &RigPanel::OnJobFinished);
+  connect(rig_, &RigController::opened, this, &RigPanel::UpdateEnabled);
+  connect(rig_, &RigController::closed, this, &RigPanel::UpdateEnabled);
+  UpdateEnabled();
+}
+
+void RigPanel::setConfigPath(const QString& path) {
+  config_path_->setText(path);
+  first_start_->setVisible(path.isEmpty());
+  if (path.isEmpty()) simulated_->setChecked(true);
+}
+
+QString RigPanel::configPath() const { return config_path_->text(); }
+
+void RigPanel::setSimulated(bool simulated) { simulated_->setChecked(simulated); }
+
+bool RigPanel::openRig() {
+  calibration::RigSessionOptions o;
+  o.simulated = simulated_->isChecked();
+  const QString path = config_path_->text();
+  if (path.isEmpty()) {
+    if (!o.simulated) {
+      ShowError(tr("choose a rig configuration, or the simulated rig"));
+      return false;
+    }
+    o.rig = traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
+                                                traverse::ScannerKind::kDsa3217);
+  } else {
+    auto config = traverse::ReadRigConfig(path.toStdString());
+    if (!config) {
+      ShowError(QString::fromStdString(config.error().ToString()));
+      return false;
+    }
+    o.rig = *config;
+  }
+  const std::string name = o.rig.name;
+  if (auto ok = rig_->open(std::move(o)); !ok) {
+    ShowError(QString::fromStdString(ok.error().ToString()));
+    return false;
+  }
+  badge_->setVisible(rig_->simulated());
+  first_start_->setVisible(false);
+  last_error_.clear();
+  message_->setText(tr("Rig %1 open%2. Connect, then home.")
+                        .arg(QString::fromStdString(name),
+                             rig_->simulated() ? tr(" (simulated)") : QString()));
+  Q_EMIT rigOpened(QString::fromStdString(name));
+  return true;
+}
+
+void RigPanel::OnStatus(const calibration::RigSnapshot& s) {
+  if (s.status) {
+    pitch_->setText(AxisText(s.status->pitch));
+    yaw_->setText(AxisText(s.status->yaw));
+  }
+  QString state = s.connected ? tr("connected") : tr("not connected");
+  if (!s.job.empty()) state += tr("  |  running: %1").arg(QString::fromStdString(s.job));
+  if (s.estop_latched) state += tr("  |  E-STOP LATCHED");
+  state += tr("  |  rig clock %1 s").arg(s.time_s, 0, 'f', 1);
+  state_->setText(state);
+}
+
+void RigPanel::OnJobFinished(const QString& job, bool ok, const QString& message) {
+  if (ok) {
+    message_->setText(tr("%1: done").arg(job));
+  } else {
+    ShowError(tr("%1: %2").arg(job, message));
+  }
+}
+
+void RigPanel::ShowError(const QString& message) {
+  last_error_ = message;
+  message_->setText(QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+}
+
+void RigPanel::UpdateEnabled() {
+  const bool open = rig_->isOpen();
+  connect_->setEnabled(open);
+  home_->setEnabled(open);
+  release_->setEnabled(open);
+  badge_->setVisible(rig_->simulated());
+}
+
+}  // namespace probecal::ui
