@@ -22,8 +22,17 @@ bool SteadyClock::SleepFor(Nanoseconds d, std::stop_token stop) {
 
 bool VirtualClock::SleepFor(Nanoseconds d, std::stop_token stop) {
   if (stop.stop_requested()) return false;
-  if (d > Nanoseconds::zero()) Advance(d);
+  if (d <= Nanoseconds::zero()) return true;
+  if (const double pace = pace_.load(); pace > 0.0) {
+    SteadyClock real;
+    if (!real.SleepFor(std::chrono::duration_cast<Nanoseconds>(d * pace), stop)) return false;
+  }
+  Advance(d);
   return true;
+}
+
+void VirtualClock::SetPace(double real_seconds_per_virtual_second) {
+  pace_.store(real_seconds_per_virtual_second > 0.0 ? real_seconds_per_virtual_second : 0.0);
 }
 
 int VirtualClock::AddQuiescer(std::function<void()> quiescer) {

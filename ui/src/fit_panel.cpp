@@ -184,7 +184,8 @@ void FitPanel::ShowValidation(const calibration::FitResult& fit) {
     text += tr("gate passed.");
   } else {
     text += tr("gate FAILED:");
-    for (const auto& f : fit.gate.failures) text += QStringLiteral("\n  ") + QString::fromStdString(f);
+    for (const auto& f : fit.gate.failures)
+      text += QStringLiteral("\n  ") + QString::fromStdString(f);
   }
   message_->setText(text);
   DrawErrorMap(alpha_map_, v, true, tr("alpha error RMSE (deg)"));
@@ -218,7 +219,8 @@ bool FitPanel::acceptFit() {
   }
   stored_version_ = stored->version;
   const QString probe = QString::fromStdString(outcome_.input->probe.name);
-  message_->setText(message_->text() + tr("\nstored as %1 version %2").arg(probe).arg(stored_version_));
+  message_->setText(message_->text() +
+                    tr("\nstored as %1 version %2").arg(probe).arg(stored_version_));
   accept_->setEnabled(false);
   Q_EMIT calibrationStored(probe, stored_version_);
   return true;

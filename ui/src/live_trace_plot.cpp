@@ -5,7 +5,7 @@
 namespace probecal::ui {
 namespace {
 
-const QColor kColours[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
+const QColor kColours[] = {QColor(31, 119, 180), QColor(255, 127, 14),  QColor(44, 160, 44),
                            QColor(214, 39, 40),  QColor(148, 103, 189), QColor(0, 0, 0),
                            QColor(140, 86, 75),  QColor(227, 119, 194)};
 
@@ -79,8 +79,9 @@ bool LiveTracePlot::refresh() {
     bool found = false;
     const QCPRange r = graph(k)->data()->valueRange(found);
     if (!found) continue;
-    yAxis->setRange(first ? r : QCPRange(std::min(r.lower, yAxis->range().lower),
-                                         std::max(r.upper, yAxis->range().upper)));
+    yAxis->setRange(first ? r
+                          : QCPRange(std::min(r.lower, yAxis->range().lower),
+                                     std::max(r.upper, yAxis->range().upper)));
     first = false;
   }
   if (!first) yAxis->scaleRange(1.1, yAxis->range().center());

@@ -16,7 +16,8 @@ namespace probecal::ui {
 MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow(parent) {
   QSettings settings;
   store_path_ = store_path;
-  if (store_path_.isEmpty()) store_path_ = settings.value(QStringLiteral("library/path")).toString();
+  if (store_path_.isEmpty())
+    store_path_ = settings.value(QStringLiteral("library/path")).toString();
   if (store_path_.isEmpty()) {
     store_path_ = QString::fromStdString(calibration::ProbeStore::DefaultPath().string());
   }
@@ -42,9 +43,8 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
     sweep_panel_->setProbeName(probe);
     fit_panel_->setProbeName(probe);
   }
-  connect(rig_panel_, &RigPanel::rigOpened, this, [this](const QString& name) {
-    statusBar()->showMessage(tr("rig %1 open").arg(name));
-  });
+  connect(rig_panel_, &RigPanel::rigOpened, this,
+          [this](const QString& name) { statusBar()->showMessage(tr("rig %1 open").arg(name)); });
   connect(sweep_panel_, &SweepPanel::sweepFinished, this, [this](qint64 id, bool complete) {
     statusBar()->showMessage(complete ? tr("sweep %1 complete").arg(id)
                                       : tr("sweep %1 did not complete").arg(id));

@@ -19,7 +19,8 @@ Status RigController::open(calibration::RigSessionOptions options) {
   // queued calls still pending when this object is gone are dropped by Qt.
   calibration::RigSessionCallbacks cb;
   cb.on_status = [this](const calibration::RigSnapshot& s) {
-    QMetaObject::invokeMethod(this, [this, s] { Q_EMIT statusChanged(s); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, s] { Q_EMIT statusChanged(s); }, Qt::QueuedConnection);
   };
   cb.on_job_done = [this](const std::string& job, const Status& outcome) {
     const QString name = QString::fromStdString(job);
@@ -38,7 +39,8 @@ Status RigController::open(calibration::RigSessionOptions options) {
     d.total = e.total;
     d.eta_s = e.eta_s;
     if (e.point != nullptr) d.point = *e.point;
-    QMetaObject::invokeMethod(this, [this, d] { Q_EMIT sweepEvent(d); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, d] { Q_EMIT sweepEvent(d); }, Qt::QueuedConnection);
   };
   cb.on_samples = [this](const traverse::RigSamples& s) {
     auto copy = std::make_shared<const traverse::RigSamples>(s);
@@ -59,7 +61,7 @@ Status RigController::open(calibration::RigSessionOptions options) {
 void RigController::close() {
   if (!session_) return;
   session_->Abort();  // a closing window must not leave the traverse moving
-  session_.reset();           // joins the device thread
+  session_.reset();   // joins the device thread
   Q_EMIT closed();
 }
 

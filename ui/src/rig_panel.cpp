@@ -1,6 +1,7 @@
 #include "probecal/ui/rig_panel.hpp"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -37,6 +38,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
       this);
   first_start_->setWordWrap(true);
   first_start_->setVisible(false);
+  first_start_->setObjectName(QStringLiteral("first_start_hint"));
   layout->addWidget(first_start_);
 
   auto* open_box = new QGroupBox(tr("Rig"), this);
@@ -51,11 +53,21 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   auto* open_row = new QHBoxLayout;
   simulated_ = new QCheckBox(tr("Simulated rig (virtual time)"), this);
   open_ = new QPushButton(tr("Open rig"), this);
+  simulated_->setObjectName(QStringLiteral("simulated_rig"));
+  open_->setObjectName(QStringLiteral("open_rig"));
   badge_ = new QLabel(tr("SIMULATED"), this);
+  badge_->setObjectName(QStringLiteral("simulated_badge"));
   badge_->setStyleSheet(QStringLiteral(
       "QLabel { background: #f0c000; color: black; font-weight: bold; padding: 2px 8px; }"));
   badge_->setVisible(false);
+  sim_speed_ = new QComboBox(this);
+  sim_speed_->setObjectName(QStringLiteral("sim_speed"));
+  sim_speed_->addItem(tr("as fast as possible"), 0.0);
+  sim_speed_->addItem(tr("10x real time"), 0.1);
+  sim_speed_->addItem(tr("real time"), 1.0);
+  sim_speed_->setToolTip(tr("How fast the simulated rig's virtual time runs"));
   open_row->addWidget(simulated_);
+  open_row->addWidget(sim_speed_);
   open_row->addWidget(open_);
   open_row->addWidget(badge_);
   open_row->addStretch();
@@ -66,7 +78,10 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   auto* grid = new QGridLayout(motion);
   connect_ = new QPushButton(tr("Connect"), this);
   home_ = new QPushButton(tr("Home"), this);
+  connect_->setObjectName(QStringLiteral("connect_rig"));
+  home_->setObjectName(QStringLiteral("home_rig"));
   jog_step_ = new QDoubleSpinBox(this);
+  jog_step_->setObjectName(QStringLiteral("jog_step"));
   jog_step_->setRange(0.01, 20.0);
   jog_step_->setValue(1.0);
   jog_step_->setSuffix(tr(" deg"));
@@ -111,6 +126,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   estop_->setStyleSheet(QStringLiteral(
       "QPushButton { background: #c00000; color: white; font-size: 18px; font-weight: bold; }"));
   release_ = new QPushButton(tr("Release e-stop"), this);
+  release_->setObjectName(QStringLiteral("release_estop"));
   stop_row->addWidget(estop_, 3);
   stop_row->addWidget(release_, 1);
   layout->addLayout(stop_row);
@@ -125,6 +141,9 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
     if (!path.isEmpty()) config_path_->setText(path);
   });
   connect(open_, &QPushButton::clicked, this, [this] { openRig(); });
+  connect(sim_speed_, &QComboBox::currentIndexChanged, this, [this] {
+    if (rig_->session()) rig_->session()->SetSimulationPace(simulationPace());
+  });
   connect(connect_, &QPushButton::clicked, this, [this] {
     if (rig_->session()) rig_->session()->Connect();
   });
@@ -157,9 +176,12 @@ QString RigPanel::configPath() const { return config_path_->text(); }
 
 void RigPanel::setSimulated(bool simulated) { simulated_->setChecked(simulated); }
 
+double RigPanel::simulationPace() const { return sim_speed_->currentData().toDouble(); }
+
 bool RigPanel::openRig() {
   calibration::RigSessionOptions o;
   o.simulated = simulated_->isChecked();
+  o.sim_pace = simulationPace();
   const QString path = config_path_->text();
   if (path.isEmpty()) {
     if (!o.simulated) {
@@ -184,9 +206,9 @@ bool RigPanel::openRig() {
   badge_->setVisible(rig_->simulated());
   first_start_->setVisible(false);
   last_error_.clear();
-  message_->setText(tr("Rig %1 open%2. Connect, then home.")
-                        .arg(QString::fromStdString(name),
-                             rig_->simulated() ? tr(" (simulated)") : QString()));
+  message_->setText(
+      tr("Rig %1 open%2. Connect, then home.")
+          .arg(QString::fromStdString(name), rig_->simulated() ? tr(" (simulated)") : QString()));
   Q_EMIT rigOpened(QString::fromStdString(name));
   return true;
 }
@@ -213,7 +235,8 @@ void RigPanel::OnJobFinished(const QString& job, bool ok, const QString& message
 
 void RigPanel::ShowError(const QString& message) {
   last_error_ = message;
-  message_->setText(QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+  message_->setText(
+      QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
 }
 
 void RigPanel::UpdateEnabled() {

@@ -52,7 +52,10 @@ SweepPanel::SweepPanel(RigController* rig, QWidget* parent) : QWidget(parent), r
   pause_ = new QPushButton(tr("Pause"), this);
   resume_ = new QPushButton(tr("Resume"), this);
   abort_ = new QPushButton(tr("Abort"), this);
-  for (auto* b : {start_, pause_, resume_, abort_}) b->setObjectName(b->text().toLower());
+  start_->setObjectName(QStringLiteral("start_sweep"));
+  pause_->setObjectName(QStringLiteral("pause_sweep"));
+  resume_->setObjectName(QStringLiteral("resume_sweep"));
+  abort_->setObjectName(QStringLiteral("abort_sweep"));
   run_grid->addWidget(start_, 0, 0);
   run_grid->addWidget(pause_, 0, 1);
   run_grid->addWidget(resume_, 0, 2);
@@ -148,8 +151,8 @@ QWidget* SweepPanel::BuildPlanEditor() {
   preview_ = new QLabel(this);
   preview_->setObjectName(QStringLiteral("plan_preview"));
   form->addRow(tr("Preview"), preview_);
-  for (auto* b : {pitch_from_, pitch_to_, pitch_step_, yaw_from_, yaw_to_, yaw_step_, settle_,
-                  dwell_}) {
+  for (auto* b :
+       {pitch_from_, pitch_to_, pitch_step_, yaw_from_, yaw_to_, yaw_step_, settle_, dwell_}) {
     connect(b, &QDoubleSpinBox::valueChanged, this, [this] { UpdatePreview(); });
   }
   connect(order_, &QComboBox::currentIndexChanged, this, [this] { UpdatePreview(); });

@@ -10,9 +10,16 @@
 namespace probecal::calibration {
 
 Status RigSessionOptions::Validate() const {
-  if (auto ok = rig.Validate(); !ok) return ok;
+  // A simulated rig's ports are filled in by the simulator; OpenRig checks the rest then.
+  if (!simulated) {
+    if (auto ok = rig.Validate(); !ok) return ok;
+  }
   if (!(idle_poll_s > 0.0 && idle_poll_s <= 10.0)) {
     return MakeError(ErrorCode::kInvalidArgument, "rig session: idle poll must be in (0, 10] s");
+  }
+  if (!(sim_pace >= 0.0 && sim_pace <= 100.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "rig session: simulation pace must be in [0, 100]");
   }
   if (!(sim_q_pa > 0.0)) {
     return MakeError(ErrorCode::kInvalidArgument, "rig session: simulated q must be > 0 Pa");
@@ -121,6 +128,7 @@ Result<std::unique_ptr<RigSession>> RigSession::Open(RigSessionOptions options,
       s->clock_ = std::make_shared<SteadyClock>();
     }
   }
+  if (auto* v = dynamic_cast<VirtualClock*>(s->clock_.get())) v->SetPace(options.sim_pace);
   traverse::RigConfig effective = options.rig;
   if (options.simulated) {
     SweepSetup setup;
@@ -157,6 +165,10 @@ void RigSession::PublishStatus(const std::string& job) {
   RigSnapshot snap;
   snap.time_s = ToSeconds(clock_->Now());
   snap.estop_latched = estop_->latched();
+  if (snap.estop_latched) {
+    snap.estop_press_s = ToSeconds(estop_->triggered_at());
+    if (auto k = estop_->killed_at()) snap.estop_kill_s = ToSeconds(*k);
+  }
   snap.connected = connected_;
   snap.job = job;
   if (connected_ && job.empty()) {
@@ -200,8 +212,12 @@ void RigSession::Abort() {
 }
 
 void RigSession::EmergencyStop() {
-  estop_->Trigger();
+  estop_->Trigger(clock_->Now());
   Abort();
+}
+
+void RigSession::SetSimulationPace(double pace) {
+  if (auto* v = dynamic_cast<VirtualClock*>(clock_.get())) v->SetPace(pace);
 }
 
 void RigSession::ReleaseEmergencyStop() { estop_->Release(); }

@@ -206,6 +206,7 @@ Status Axis::StopAndSettle() {
 Status Axis::KillForEmergencyStop() {
   homed_ = false;
   if (auto ok = controller_->Kill(); !ok) return ok;
+  estop_->NoteKill(clock_->Now());
   return std::unexpected(
       Error{ErrorCode::kCancelled,
             "axis " + config_.name + ": emergency stop (motors killed; home again)",

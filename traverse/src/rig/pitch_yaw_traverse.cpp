@@ -80,7 +80,7 @@ Status PitchYawTraverse::MoveToFlow(double alpha_deg, double beta_deg, std::stop
 
 Status PitchYawTraverse::Stop() { return controller_->Stop(); }
 
-void PitchYawTraverse::SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop) {
+void PitchYawTraverse::SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) {
   estop_ = estop;
   pitch_.SetEmergencyStop(estop);
   yaw_.SetEmergencyStop(std::move(estop));

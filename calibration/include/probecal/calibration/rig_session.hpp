@@ -34,6 +34,9 @@ struct RigSessionOptions {
   double sim_q_pa = 600.0;
   std::shared_ptr<Clock> clock;  // default: a VirtualClock when simulated, else the steady clock
   double idle_poll_s = 0.25;     // status polls while idle (real seconds)
+  // Simulated rig: real seconds per rig second (VirtualClock::SetPace); 0 runs as fast as the
+  // simulators answer, 1 in real time (an operator watching, the e-stop test).
+  double sim_pace = 0.0;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -42,6 +45,8 @@ struct RigSnapshot {
   double time_s = 0.0;                             // rig clock
   std::optional<traverse::TraverseStatus> status;  // empty before the first successful poll
   bool estop_latched = false;
+  std::optional<double> estop_press_s;  // rig clock when the latched e-stop was pressed
+  std::optional<double> estop_kill_s;   // rig clock when it killed a move, if one was running
   bool connected = false;
   std::string job;  // the job running, empty when idle
 };
@@ -91,6 +96,9 @@ class RigSession {
   void EmergencyStop();
   void ReleaseEmergencyStop();
   [[nodiscard]] bool emergency_stop_latched() const { return estop_->latched(); }
+
+  // Changes the simulated rig's pace while it runs (see RigSessionOptions::sim_pace).
+  void SetSimulationPace(double real_seconds_per_rig_second);
 
   [[nodiscard]] bool Idle() const;
   bool WaitIdle(std::chrono::milliseconds real_timeout) const;

@@ -60,6 +60,10 @@ class VirtualClock final : public Clock {
   [[nodiscard]] bool IsVirtual() const override { return true; }
 
   void Advance(Nanoseconds d);
+  // Pacing for demos and operator-facing tests: each SleepFor(d) first waits d * pace of real time
+  // (cancellable), so 1.0 runs the simulation in real time and 0.1 ten times faster. 0 (the
+  // default): no waiting at all.
+  void SetPace(double real_seconds_per_virtual_second);
 
   // Simulators on other threads register a function that returns once they have taken in every
   // byte already sent to them. Advance calls them all first, so virtual time never runs ahead
@@ -101,6 +105,7 @@ class VirtualClock final : public Clock {
   std::condition_variable ledger_changed_;
   std::map<std::string, InFlight, std::less<>> ledger_;
   std::atomic<std::chrono::milliseconds> delivery_wait_{kDeliveryWait};
+  std::atomic<double> pace_{0.0};
 };
 
 }  // namespace probecal

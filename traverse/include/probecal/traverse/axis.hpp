@@ -69,7 +69,7 @@ class Axis {
   [[nodiscard]] bool homed() const { return homed_; }
   void MarkUnhomed() { homed_ = false; }
   // The emergency stop this axis obeys (emergency_stop.hpp); none by default.
-  void SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop) { estop_ = std::move(estop); }
+  void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) { estop_ = std::move(estop); }
 
  private:
   // Moves to `steps` and waits until the motor stands there; `what` names the move in errors.
@@ -89,7 +89,7 @@ class Axis {
   MotionController* controller_;
   std::shared_ptr<Clock> clock_;
   bool homed_ = false;
-  std::shared_ptr<const EmergencyStop> estop_;
+  std::shared_ptr<EmergencyStop> estop_;
 };
 
 }  // namespace probecal::traverse

@@ -53,7 +53,7 @@ class PitchYawTraverse {
   Status Stop();
   // The operator's emergency stop (emergency_stop.hpp): while latched, a move in progress is
   // killed at its next poll and new moves are refused; afterwards both axes need homing.
-  void SetEmergencyStop(std::shared_ptr<const EmergencyStop> estop);
+  void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop);
   Result<TraverseStatus> QueryStatus();
 
   [[nodiscard]] const TraverseConfig& config() const { return config_; }
@@ -71,7 +71,7 @@ class PitchYawTraverse {
   Axis pitch_;
   Axis yaw_;
   std::optional<Error> halt_;
-  std::shared_ptr<const EmergencyStop> estop_;
+  std::shared_ptr<EmergencyStop> estop_;
 };
 
 }  // namespace probecal::traverse

@@ -9,6 +9,7 @@
 #include "probecal/calibration/rig_session.hpp"
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
@@ -28,6 +29,8 @@ class RigPanel : public QWidget {
   void setConfigPath(const QString& path);
   [[nodiscard]] QString configPath() const;
   void setSimulated(bool simulated);
+  // Real seconds per rig second of the simulated rig's virtual time (0: as fast as it goes).
+  [[nodiscard]] double simulationPace() const;
   // Opens the rig as the panel is set up; false (and the error shown) when it failed.
   bool openRig();
   [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
@@ -45,6 +48,7 @@ class RigPanel : public QWidget {
   RigController* rig_;
   QLineEdit* config_path_;
   QCheckBox* simulated_;
+  QComboBox* sim_speed_;
   QLabel* badge_;
   QLabel* first_start_;
   QPushButton* open_;

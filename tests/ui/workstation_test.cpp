@@ -1,0 +1,258 @@
+// Issue #8 acceptance 1 and 2: the real widgets of the workstation, driven by clicks on the
+// offscreen platform, against the simulated rig in virtual time. A sweep is started, its points
+// arrive, it is paused and resumed, finishes, is fitted and stored, without the CLI; the
+// emergency stop pressed in the GUI kills a move within 100 ms of simulated time.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+
+#include "probecal/calibration/probe_store.hpp"
+#include "probecal/calibration/sweep_plan.hpp"
+#include "probecal/traverse/simulated_rig.hpp"
+#include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/live_trace_plot.hpp"
+#include "probecal/ui/main_window.hpp"
+#include "probecal/ui/rig_controller.hpp"
+#include "probecal/ui/rig_panel.hpp"
+#include "probecal/ui/sweep_panel.hpp"
+
+using namespace probecal;
+
+namespace {
+
+QPushButton* Button(QWidget* root, const char* name) {
+  auto* b = root->findChild<QPushButton*>(QString::fromLatin1(name));
+  if (b == nullptr) qFatal("no button %s", name);
+  return b;
+}
+
+void Click(QWidget* root, const char* name) {
+  QPushButton* b = Button(root, name);
+  QVERIFY2(b->isEnabled(), name);
+  QTest::mouseClick(b, Qt::LeftButton);
+}
+
+// The demo plan, coarser: 8 x 8 grid points, 5 x 5 held-out validation points, 2 re-visits.
+calibration::SweepPlan SmallPlan() {
+  auto plan = calibration::ReadSweepPlan(PROBECAL_SOURCE_DIR "/resources/plans/demo-coarse.json");
+  if (!plan) qFatal("demo plan: %s", plan.error().ToString().c_str());
+  plan->grid.pitch = {-14, 14, 4};
+  plan->grid.yaw = {-14, 14, 4};
+  plan->validation->pitch = {-12, 12, 6};
+  plan->validation->yaw = {-12, 12, 6};
+  return *plan;
+}
+
+// Opens the simulated rig from the Rig panel, connects and homes it with the buttons.
+void OpenConnectHome(ui::MainWindow& w) {
+  w.tabs()->setCurrentWidget(w.rigPanel());
+  w.findChild<QCheckBox*>(QStringLiteral("simulated_rig"))->setChecked(true);
+  Click(w.rigPanel(), "open_rig");
+  QVERIFY2(w.rig()->isOpen(), qPrintable(w.rigPanel()->lastError()));
+  QVERIFY(w.findChild<QLabel*>(QStringLiteral("simulated_badge"))->isVisible());
+  QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
+  Click(w.rigPanel(), "connect_rig");
+  QVERIFY(jobs.wait(30000));
+  QCOMPARE(jobs.last().at(1).toBool(), true);
+  Click(w.rigPanel(), "home_rig");
+  QVERIFY(jobs.wait(60000));
+  QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+}
+
+}  // namespace
+
+class WorkstationTest : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);  // QSettings of the tests stay apart
+    QVERIFY(dir_.isValid());
+  }
+
+  // Acceptance 1.
+  void SweepPauseResumeFitStore() {
+    const QString db = dir_.filePath(QStringLiteral("sweep.db"));
+    ui::MainWindow w(db);
+    w.show();
+    OpenConnectHome(w);
+    if (QTest::currentTestFailed()) return;
+
+    ui::SweepPanel* sweep = w.sweepPanel();
+    w.tabs()->setCurrentWidget(sweep);
+    sweep->setProbeName(QStringLiteral("Kirk"));
+    sweep->setPlan(SmallPlan());
+    const QString preview = sweep->findChild<QLabel*>(QStringLiteral("plan_preview"))->text();
+    QVERIFY2(preview.startsWith(QStringLiteral("91 points (grid 64, references 2, validation 25)")),
+             qPrintable(preview));
+    QSignalSpy finished(sweep, &ui::SweepPanel::sweepFinished);
+    Click(sweep, "start_sweep");
+    QVERIFY2(sweep->state() == ui::SweepPanel::State::kRunning, qPrintable(sweep->lastError()));
+
+    QTRY_VERIFY_WITH_TIMEOUT(sweep->pointsReceived() >= 5, 60000);
+    Click(sweep, "pause_sweep");
+    QTRY_VERIFY_WITH_TIMEOUT(sweep->state() == ui::SweepPanel::State::kPaused, 30000);
+    const int at_pause = sweep->pointsReceived();
+    QTest::qWait(300);  // paused: nothing arrives (the runner waits at its checkpoint)
+    QCOMPARE(sweep->pointsReceived(), at_pause);
+    QVERIFY(Button(sweep, "resume_sweep")->isEnabled());
+    Click(sweep, "resume_sweep");
+    QTRY_VERIFY_WITH_TIMEOUT(sweep->state() == ui::SweepPanel::State::kRunning, 30000);
+
+    QVERIFY(finished.wait(300000));
+    QCOMPARE(finished.last().at(1).toBool(), true);
+    QCOMPARE(sweep->pointsReceived(), 91);
+    QVERIFY(sweep->pressurePlot()->stats().received > 0);
+    QCOMPARE(sweep->pressurePlot()->graph(0)->dataCount(),
+             static_cast<int>(sweep->pressurePlot()->stats().in_window));
+    QCOMPARE(sweep->spiderPlot()->graph(0)->dataCount(), 91);
+    QCOMPARE(sweep->gridPlot()->graph(1)->dataCount(), 91);
+
+    ui::FitPanel* fit = w.fitPanel();
+    w.tabs()->setCurrentWidget(fit);
+    QSignalSpy fitted(fit, &ui::FitPanel::fitFinished);
+    Click(fit, "fit");
+    QVERIFY(fitted.wait(120000));
+    QVERIFY2(fitted.last().at(0).toBool(), qPrintable(fit->lastError()));
+    const auto& result = *fit->outcome().fit;
+    QVERIFY(result.gate.passed);
+    QCOMPARE(result.n_validation, std::size_t{25});
+    QVERIFY(result.validation.alpha_deg.rmse < 0.2);
+    QVERIFY(result.validation.beta_deg.rmse < 0.2);
+    Click(fit, "accept");
+    QCOMPARE(fit->storedVersion(), 1);
+
+    auto store = calibration::ProbeStore::Open(db.toStdString());
+    QVERIFY(store.has_value());
+    auto probe = store->FindProbe("Kirk");
+    QVERIFY(probe.has_value());
+    auto versions = store->ListCalibrations(probe->id);
+    QVERIFY(versions.has_value());
+    QCOMPARE(versions->size(), std::size_t{1});
+    auto sweeps = store->ListSweeps(probe->id);
+    QCOMPARE(sweeps->size(), std::size_t{1});
+    QCOMPARE(sweeps->front().status, calibration::SweepStatus::kComplete);
+  }
+
+  // Acceptance 2: the GUI's emergency stop kills a move within 100 ms of simulated time.
+  void EmergencyStopKillsMotionWithin100ms() {
+    ui::MainWindow w(dir_.filePath(QStringLiteral("estop.db")));
+    w.show();
+    OpenConnectHome(w);
+    if (QTest::currentTestFailed()) return;
+    traverse::SimulatedRig* sim = w.rig()->session()->simulator();
+    const auto clock = w.rig()->session()->clock();
+    const double start = sim->TrueStage().pitch_deg;  // at the home switch, -20 deg
+    // Real time from here on: the press happens within milliseconds of the decision to press.
+    w.findChild<QComboBox*>(QStringLiteral("sim_speed"))->setCurrentIndex(2);
+    w.findChild<QDoubleSpinBox*>(QStringLiteral("jog_step"))->setValue(20.0);
+    QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
+    QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
+    Click(w.rigPanel(), "jog_pitch_plus");
+    // Wait (real time, no event loop needed) for the cruise: past the 0.6 deg of acceleration.
+    QElapsedTimer real;
+    real.start();
+    while (sim->TrueStage().pitch_deg < start + 2.0 && real.elapsed() < 30000) {
+      QThread::usleep(100);
+    }
+    QVERIFY(sim->MotorsMoving());
+    const double t_press = probecal::ToSeconds(clock->Now());
+    const double at_press = sim->TrueStage().pitch_deg;
+    QTest::mouseClick(Button(w.rigPanel(), "emergency_stop"), Qt::LeftButton);
+    QVERIFY(w.rig()->session()->emergency_stop_latched());
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(0).toString(), QStringLiteral("jog"));
+    QCOMPARE(jobs.last().at(1).toBool(), false);
+    QVERIFY(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop")));
+    // The first snapshot after the job: taken right after the kill, before any idle time.
+    // The first snapshot after the job carries the press and kill times of the latch.
+    auto latch = [&]() -> std::optional<calibration::RigSnapshot> {
+      for (const auto& s : status) {
+        const auto snap = s.at(0).value<calibration::RigSnapshot>();
+        if (snap.job.empty() && snap.estop_kill_s) return snap;
+      }
+      return std::nullopt;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(latch().has_value(), 5000);
+    const double pressed = *latch()->estop_press_s;
+    const double killed = *latch()->estop_kill_s;
+    QVERIFY2(
+        pressed >= t_press && pressed - t_press < 0.050,
+        qPrintable(QStringLiteral("press registered %1 s after the click").arg(pressed - t_press)));
+    QVERIFY2(killed >= pressed && killed - pressed <= 0.100,
+             qPrintable(QStringLiteral("killed %1 s after the press").arg(killed - pressed)));
+    qInfo("e-stop: motors killed %.3f s (rig clock) after the press", killed - pressed);
+    QVERIFY(!sim->MotorsMoving());
+    const double travelled = sim->TrueStage().pitch_deg - at_press;
+    QVERIFY2(travelled < 6.0 * 0.150,  // 6 deg/s; the published position may lag one poll
+             qPrintable(QStringLiteral("travelled %1 deg after the press").arg(travelled)));
+    QVERIFY(sim->TrueStage().pitch_deg < start + 19.0);  // nowhere near the jog's target
+
+    // Latched: nothing moves; after release the traverse must be homed again.
+    Click(w.rigPanel(), "jog_pitch_plus");
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(1).toBool(), false);
+    Click(w.rigPanel(), "release_estop");
+    Click(w.rigPanel(), "jog_pitch_plus");
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(1).toBool(), false);
+    QVERIFY(jobs.last().at(2).toString().contains(QStringLiteral("home")));
+    Click(w.rigPanel(), "home_rig");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+  }
+
+  // First start: no rig configured -> the simulated rig is offered and chosen.
+  void FirstStartOffersTheSimulatedRig() {
+    ui::MainWindow w(dir_.filePath(QStringLiteral("first.db")));
+    w.show();
+    QVERIFY(w.findChild<QLabel*>(QStringLiteral("first_start_hint"))->isVisible());
+    QVERIFY(w.findChild<QCheckBox*>(QStringLiteral("simulated_rig"))->isChecked());
+  }
+
+  // A bad rig configuration is named in the panel; no session is opened.
+  void BadRigConfigurationIsNamed() {
+    const QString path = dir_.filePath(QStringLiteral("broken-rig.json"));
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{\"schema\": \"probecal.rig\", \"traverse\": ");
+    f.close();
+    ui::MainWindow w(dir_.filePath(QStringLiteral("bad.db")));
+    w.rigPanel()->setConfigPath(path);
+    w.findChild<QCheckBox*>(QStringLiteral("simulated_rig"))->setChecked(false);
+    Click(w.rigPanel(), "open_rig");
+    QVERIFY(!w.rig()->isOpen());
+    QVERIFY2(w.rigPanel()->lastError().contains(QStringLiteral("broken-rig.json")),
+             qPrintable(w.rigPanel()->lastError()));
+  }
+
+  // Every plot exports PNG and PDF.
+  void PlotsExportPngAndPdf() {
+    ui::LiveTracePlot plot({QStringLiteral("a"), QStringLiteral("b")});
+    plot.resize(640, 400);
+    const std::vector<double> t{0.0, 0.1, 0.2}, a{1, 2, 3}, b{3, 2, 1};
+    plot.append(t, {a, b});
+    QVERIFY(plot.refresh());
+    for (const char* name : {"trace.png", "trace.pdf"}) {
+      const QString path = dir_.filePath(QString::fromLatin1(name));
+      QVERIFY(plot.exportTo(path).has_value());
+      QVERIFY(QFileInfo(path).size() > 1000);
+    }
+    QVERIFY(!plot.exportTo(dir_.filePath(QStringLiteral("trace.txt"))).has_value());
+  }
+
+ private:
+  QTemporaryDir dir_;
+};
+
+QTEST_MAIN(WorkstationTest)
+#include "workstation_test.moc"
