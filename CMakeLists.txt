@@ -23,7 +23,8 @@ include(ProbecalTargetDefaults)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Widgets PrintSupport Concurrent Test)
+find_package(QCustomPlotQt6 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(traverse)

@@ -6,7 +6,8 @@
 
 namespace probecal::app {
 
-int RunGui(int argc, char** argv);  // QApplication: takes the process arguments
+int RunGui(int argc, char** argv);     // QApplication: takes the process arguments
+int RunReport(int argc, char** argv);  // QApplication on the offscreen platform
 int RunFit(const QStringList& arguments);
 int RunApply(const QStringList& arguments);
 int RunSurvey(const QStringList& arguments);

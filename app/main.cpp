@@ -34,12 +34,14 @@ constexpr const char* kUsage =
     "  log         info FILE | export FILE --messages ATT,GPS -o OUT.csv (DataFlash, ULog)\n"
     "  flight      process --config FLIGHT.json -o OUT.nc: aligned streams -> wind (NetCDF, CSV)\n"
     "  simulate-flight  a synthetic flight with known wind, in the real file formats\n"
+    "  report      calibration --probe NAME -o REPORT.pdf: PDF report, rendered headless\n"
     "  version     print the version\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 1 || std::string_view(argv[1]) == "gui") return probecal::app::RunGui(argc, argv);
+  if (std::string_view(argv[1]) == "report") return probecal::app::RunReport(argc, argv);
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName(QStringLiteral("probecal"));
   QCoreApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));

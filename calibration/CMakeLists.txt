@@ -15,6 +15,7 @@ add_library(probecal_calibration
   src/report_json.cpp
   src/survey.cpp
   src/library_fit.cpp
+  src/calibration_report.cpp
 )
 add_library(probecal::calibration ALIAS probecal_calibration)
 target_include_directories(probecal_calibration PUBLIC

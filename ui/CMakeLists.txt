@@ -2,9 +2,6 @@
 # that knows about widgets; it reaches devices only through calibration's RigSession, whose
 # callbacks arrive here as queued signals. The report renderer (reports/) draws the same plots
 # into PDF pages headless (QT_QPA_PLATFORM=offscreen).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets PrintSupport Concurrent)
-find_package(QCustomPlotQt6 REQUIRED)
-
 add_library(probecal_ui
   src/plot_view.cpp
   src/live_trace_plot.cpp
@@ -14,7 +11,9 @@ add_library(probecal_ui
   src/sweep_panel_run.cpp
   src/sweep_panel_plots.cpp
   src/fit_panel.cpp
-  src/error_map.cpp
+  src/calibration_plots.cpp
+  src/report_writer.cpp
+  src/calibration_report.cpp
   src/main_window.cpp
   include/probecal/ui/plot_view.hpp
   include/probecal/ui/live_trace_plot.hpp

@@ -55,3 +55,8 @@ target_link_libraries(probecal_ulog_bench PRIVATE probecal::core benchmark::benc
 target_compile_definitions(probecal_ulog_bench PRIVATE
   PROBECAL_TEST_DATA_DIR="${PROBECAL_TEST_DATA_DIR}")
 probecal_target_defaults(probecal_ulog_bench)
+
+# Live plotting of 6 channels at 1 kHz on the GUI's path (issue #8 acceptance 3): a bench command.
+add_executable(probecal_live_plot_bench live_plot_bench.cpp)
+target_link_libraries(probecal_live_plot_bench PRIVATE probecal::ui Qt6::Widgets)
+probecal_target_defaults(probecal_live_plot_bench)

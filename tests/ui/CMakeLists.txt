@@ -1,6 +1,5 @@
 # Issue #8: the workstation's widgets driven on the offscreen platform against the simulated rig
 # in virtual time (QtTest), and the live-plot benchmark's correctness side.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 add_executable(probecal_ui_tests workstation_test.cpp)
 set_target_properties(probecal_ui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(probecal_ui_tests PRIVATE probecal::ui probecal::calibration Qt6::Test)

@@ -15,6 +15,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/plot_view.hpp"
 
 namespace probecal::ui {

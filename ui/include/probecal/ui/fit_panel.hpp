@@ -81,8 +81,4 @@ class FitPanel : public QWidget {
   QString last_error_;
 };
 
-// Draws the per-bin RMSE of one output (alpha or beta, degrees) as a colour map over the
-// (beta, alpha) plane; shared with the calibration report.
-void DrawErrorMap(PlotView* plot, const ValidationReport& report, bool alpha, const QString& title);
-
 }  // namespace probecal::ui

@@ -1,0 +1,92 @@
+// `probecal report calibration --probe NAME [--version N] -o REPORT.pdf [--png PAGE.png
+// [--page N]]`: the calibration report, rendered headless (QT_QPA_PLATFORM=offscreen unless set)
+// with the GUI's plot code. The PDF is written through QSaveFile: on any error no file is left.
+#include <QApplication>
+#include <QCommandLineParser>
+
+#include <cstdio>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "probecal/calibration/calibration_report.hpp"
+#include "probecal/ui/calibration_report.hpp"
+#include "store_support.hpp"
+
+namespace probecal::app {
+namespace {
+
+constexpr const char* kReportUsage =
+    "usage: probecal report calibration --probe NAME [--version N] -o REPORT.pdf [--db LIB.db]\n"
+    "                                   [--png PAGE.png [--page N]]\n";
+
+int ReportCalibration(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "PDF report of a library calibration: conditions, grid, coefficient surfaces, validation "
+      "table and error maps, uncertainty, provenance."));
+  parser.addOption(
+      {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
+  parser.addOption({QStringLiteral("version"), QStringLiteral("Calibration version (latest)."),
+                    QStringLiteral("N")});
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("The PDF to write."),
+                    QStringLiteral("REPORT.pdf")});
+  parser.addOption({QStringLiteral("png"), QStringLiteral("Also write one page as PNG."),
+                    QStringLiteral("PAGE.png")});
+  parser.addOption({QStringLiteral("page"), QStringLiteral("Page for --png (1)."),
+                    QStringLiteral("N"), QStringLiteral("1")});
+  AddDbOption(parser);
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  for (const char* o : {"probe", "output"}) {
+    if (!parser.isSet(QString::fromLatin1(o))) {
+      return FailUsage("report", QStringLiteral("--%1 is required").arg(o));
+    }
+  }
+  std::optional<int> version;
+  if (parser.isSet(QStringLiteral("version"))) {
+    bool ok = false;
+    version = parser.value(QStringLiteral("version")).toInt(&ok);
+    if (!ok || *version < 1) return FailUsage("report", QStringLiteral("--version needs N >= 1"));
+  }
+  bool page_ok = false;
+  const int page = parser.value(QStringLiteral("page")).toInt(&page_ok);
+  if (!page_ok || page < 1) return FailUsage("report", QStringLiteral("--page needs N >= 1"));
+  auto store = OpenStore(parser);
+  if (!store) return Fail("report", store.error());
+  auto data = calibration::LoadCalibrationReport(
+      *store, parser.value(QStringLiteral("probe")).toStdString(), version);
+  if (!data) return Fail("report", data.error());
+  auto report = ui::BuildCalibrationReport(*data);
+  const QString out = parser.value(QStringLiteral("output"));
+  if (auto ok = report->writePdf(out); !ok) return Fail("report", ok.error(), kExitFailure);
+  if (parser.isSet(QStringLiteral("png"))) {
+    if (auto ok = report->writePng(parser.value(QStringLiteral("png")), page - 1); !ok) {
+      return Fail("report", ok.error(),
+                  ok.error().code == ErrorCode::kInvalidArgument ? kExitBadInput : kExitFailure);
+    }
+  }
+  std::printf("%s: %d pages (probe %s version %d)\n", qPrintable(out), report->pageCount(),
+              data->probe.name.c_str(), data->record.version);
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunReport(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("probecal"));
+  QApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));
+  const QStringList args = QApplication::arguments().mid(2);  // after "report"
+  const QString kind = args.value(0);
+  if (kind == QStringLiteral("calibration")) return ReportCalibration(args);
+  if (kind.isEmpty() || kind == QStringLiteral("--help") || kind == QStringLiteral("-h")) {
+    std::fputs(kReportUsage, kind.isEmpty() ? stderr : stdout);
+    return kind.isEmpty() ? kExitBadInput : kExitOk;
+  }
+  std::fprintf(stderr, "probecal report: unknown report '%s'\n%s", qPrintable(kind), kReportUsage);
+  return kExitBadInput;
+}
+
+}  // namespace probecal::app

@@ -1,0 +1,162 @@
+#include "probecal/ui/calibration_plots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "probecal/core/coefficients.hpp"
+#include "probecal/core/flow_angles.hpp"
+#include "probecal/core/units.hpp"
+#include "probecal/ui/plot_view.hpp"
+
+namespace probecal::ui {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Removes what an earlier drawing left: plottables and the colour scale beside the axes.
+void Reset(PlotView* plot) {
+  plot->clearPlottables();
+  plot->clearGraphs();
+  if (plot->plotLayout()->elementCount() > 1) {
+    plot->plotLayout()->remove(plot->plotLayout()->elementAt(1));
+    plot->plotLayout()->simplify();
+  }
+}
+
+QCPColorMap* NewColorMap(PlotView* plot, const QString& title) {
+  auto* map = new QCPColorMap(plot->xAxis, plot->yAxis);
+  QCPColorGradient gradient(QCPColorGradient::gpJet);
+  gradient.setNanHandling(QCPColorGradient::nhTransparent);
+  map->setGradient(gradient);
+  map->setInterpolate(false);
+  auto* scale = new QCPColorScale(plot);
+  plot->plotLayout()->addElement(0, 1, scale);
+  scale->setLabel(title);
+  map->setColorScale(scale);
+  scale->setGradient(gradient);  // the scale's gradient is the one drawn
+  return map;
+}
+
+QCPGraph* Scatter(PlotView* plot, const QString& name, QCPScatterStyle::ScatterShape shape,
+                  QColor colour, double size) {
+  QCPGraph* g = plot->addGraph();
+  g->setName(name);
+  g->setLineStyle(QCPGraph::lsNone);
+  g->setScatterStyle(QCPScatterStyle(shape, colour, size));
+  return g;
+}
+
+}  // namespace
+
+void DrawMeasuredGrid(PlotView* plot, const std::vector<calibration::SweepPoint>& points) {
+  Reset(plot);
+  using calibration::PointKind;
+  QCPGraph* grid =
+      Scatter(plot, QObject::tr("grid (fitted)"), QCPScatterStyle::ssDisc, QColor(31, 119, 180), 4);
+  QCPGraph* validation = Scatter(plot, QObject::tr("validation (held out)"),
+                                 QCPScatterStyle::ssCross, QColor(214, 39, 40), 6);
+  QCPGraph* reference = Scatter(plot, QObject::tr("drift re-visits"), QCPScatterStyle::ssCircle,
+                                QColor(120, 120, 120), 8);
+  for (const auto& p : points) {
+    QCPGraph* g = p.kind == PointKind::kValidation  ? validation
+                  : p.kind == PointKind::kReference ? reference
+                                                    : grid;
+    g->addData(p.beta_deg, p.alpha_deg);
+  }
+  plot->xAxis->setLabel(QObject::tr("beta (deg)"));
+  plot->yAxis->setLabel(QObject::tr("alpha (deg)"));
+  plot->legend->setVisible(true);
+  plot->rescaleAxes();
+  plot->xAxis->scaleRange(1.1);
+  plot->yAxis->scaleRange(1.1);
+  plot->replot();
+}
+
+void DrawSpider(PlotView* plot, const std::vector<calibration::SweepPoint>& points,
+                CoefficientDefinition definition, const PortMap& ports) {
+  Reset(plot);
+  QCPGraph* g =
+      Scatter(plot, QObject::tr("points"), QCPScatterStyle::ssDisc, QColor(31, 119, 180), 4);
+  for (const auto& p : points) {
+    auto hole = [&](int n) { return p.channels[static_cast<std::size_t>(n - 1)].mean; };
+    const ProbeCoefficients c = ComputeCoefficients(
+        definition, HolePressures{hole(ports.centre), hole(ports.right), hole(ports.left),
+                                  hole(ports.down), hole(ports.up)});
+    if (std::isfinite(c.cp_yaw) && std::isfinite(c.cp_pitch)) g->addData(c.cp_yaw, c.cp_pitch);
+  }
+  plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
+  plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
+  plot->rescaleAxes();
+  plot->replot();
+}
+
+bool DrawCoefficientSurface(PlotView* plot, const SpeedCalibration& speed, SurfaceOutput output,
+                            const QString& title) {
+  Reset(plot);
+  if (speed.method != SurfaceMethod::kPolynomial) return false;
+  const auto& alpha = speed.surfaces[static_cast<int>(SurfaceOutput::kAlpha)];
+  const auto& beta = speed.surfaces[static_cast<int>(SurfaceOutput::kBeta)];
+  const auto& surface = speed.surfaces[static_cast<int>(output)];
+  const InputScaling& s = surface.scaling;
+  constexpr int kCells = 121;
+  auto* map = NewColorMap(plot, title);
+  const double x0 = s.centre[0] - s.half_range[0], x1 = s.centre[0] + s.half_range[0];
+  const double y0 = s.centre[1] - s.half_range[1], y1 = s.centre[1] + s.half_range[1];
+  map->data()->setSize(kCells, kCells);
+  map->data()->setRange(QCPRange(x0, x1), QCPRange(y0, y1));
+  for (int i = 0; i < kCells; ++i) {
+    for (int j = 0; j < kCells; ++j) {
+      double cx = 0.0, cy = 0.0;
+      map->data()->cellToCoord(i, j, &cx, &cy);
+      const FlowAngles f{units::DegToRad(alpha.Evaluate(cx, cy)),
+                         units::DegToRad(beta.Evaluate(cx, cy))};
+      const double cone = units::RadToDeg(ConeRollFromFlowAngles(f).cone_rad);
+      const bool inside = std::isfinite(cone) && cone <= speed.max_cone_deg + 1.0;
+      map->data()->setCell(i, j, inside ? surface.Evaluate(cx, cy) : kNaN);
+    }
+  }
+  map->rescaleDataRange(true);
+  plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
+  plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
+  plot->rescaleAxes();
+  plot->replot();
+  return true;
+}
+
+void DrawErrorMap(PlotView* plot, const ValidationReport& report, bool alpha,
+                  const QString& title) {
+  Reset(plot);
+  plot->xAxis->setLabel(QObject::tr("beta (deg)"));
+  plot->yAxis->setLabel(QObject::tr("alpha (deg)"));
+  if (report.bins.empty()) {
+    plot->replot();
+    return;
+  }
+  const double w = report.bin_width_deg > 0.0 ? report.bin_width_deg : 5.0;
+  double b0 = std::numeric_limits<double>::infinity(), a0 = b0;
+  double b1 = -b0, a1 = -b0;
+  for (const auto& bin : report.bins) {
+    b0 = std::min(b0, bin.beta_lo_deg), b1 = std::max(b1, bin.beta_hi_deg);
+    a0 = std::min(a0, bin.alpha_lo_deg), a1 = std::max(a1, bin.alpha_hi_deg);
+  }
+  const int nx = std::max(1, static_cast<int>(std::lround((b1 - b0) / w)));
+  const int ny = std::max(1, static_cast<int>(std::lround((a1 - a0) / w)));
+  auto* map = NewColorMap(plot, title);
+  map->data()->setSize(nx, ny);
+  map->data()->setRange(QCPRange(b0 + w / 2, b1 - w / 2), QCPRange(a0 + w / 2, a1 - w / 2));
+  map->data()->fill(kNaN);
+  for (const auto& bin : report.bins) {
+    const int ix = static_cast<int>(std::floor((bin.beta_lo_deg - b0) / w + 0.5));
+    const int iy = static_cast<int>(std::floor((bin.alpha_lo_deg - a0) / w + 0.5));
+    const double v = alpha ? bin.alpha_deg.rmse : bin.beta_deg.rmse;
+    if (ix >= 0 && ix < nx && iy >= 0 && iy < ny && std::isfinite(v)) {
+      map->data()->setCell(ix, iy, v);
+    }
+  }
+  map->rescaleDataRange(true);
+  plot->rescaleAxes();
+  plot->replot();
+}
+
+}  // namespace probecal::ui
