@@ -55,3 +55,11 @@ probecal_add_gtest(probecal_flight_cli_tests
 target_compile_definitions(probecal_flight_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
                                                              PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(probecal_flight_cli_tests probecal)
+
+# Issue #8: `probecal report calibration`, headless PDF.
+probecal_add_gtest(probecal_report_cli_tests
+  SOURCES report_cli_test.cpp
+  LIBS probecal::core)
+target_compile_definitions(probecal_report_cli_tests PRIVATE PROBECAL_EXE="$<TARGET_FILE:probecal>"
+                                                             PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(probecal_report_cli_tests probecal)
