@@ -12,6 +12,7 @@ add_executable(probecal
   cmd_flight_correct.cpp
   cmd_flight_profile.cpp
   cmd_gui.cpp
+  gui_tour.cpp
   cmd_report.cpp
   flight_support.cpp
   flight_evidence.cpp

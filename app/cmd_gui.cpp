@@ -9,6 +9,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "gui_tour.hpp"
 #include "probecal/ui/main_window.hpp"
 
 namespace probecal::app {
@@ -41,10 +42,20 @@ int RunGui(int argc, char** argv) {
   parser.setApplicationDescription(QStringLiteral("The probecal workstation (Qt GUI)."));
   parser.addOption({QStringLiteral("db"), QStringLiteral("Probe library (SQLite)."),
                     QStringLiteral("LIBRARY.db")});
+  parser.addOption({QStringLiteral("tour"),
+                    QStringLiteral("Drive a session on the simulated rig and save a screenshot of "
+                                   "each panel into DIR, then quit."),
+                    QStringLiteral("DIR")});
+  parser.addOption({QStringLiteral("plan"), QStringLiteral("Sweep plan of the tour."),
+                    QStringLiteral("PLAN.json")});
   QStringList args = QApplication::arguments().mid(1);
   if (args.value(0) != QStringLiteral("gui")) args.prepend(QStringLiteral("gui"));
   int code = 0;
   if (!ParseOrExplain(parser, args, code)) return code;
+  if (parser.isSet(QStringLiteral("tour"))) {
+    return RunGuiTour(parser.value(QStringLiteral("tour")), parser.value(QStringLiteral("db")),
+                      parser.value(QStringLiteral("plan")));
+  }
   ui::MainWindow window(parser.value(QStringLiteral("db")));
   window.show();
   return QApplication::exec();

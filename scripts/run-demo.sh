@@ -2,7 +2,8 @@
 # The main job: install what is missing, build, then run the headless demo on the simulated rig:
 # a bench check of the rig, a calibration sweep of probe "Kirk" (coarse grid, adaptive dwell,
 # virtual time) into the embedded SQLite probe library, the fit validated on points it never saw
-# (stored as Kirk's version 1), and its export as JSON and MATLAB .mat for the flight pipeline.
+# (stored as Kirk's version 1), its export as JSON and MATLAB .mat for the flight pipeline and
+# its PDF report (rendered headless).
 # Also fits one bundled real Aeroprobe calibration file and applies it. Then the flight side: a
 # real ArduPilot log described, a synthetic flight with a known wind written in the real file
 # formats, its probe calibration imported as probe "Spock", and the flight processed with
@@ -34,6 +35,9 @@ echo "== probecal export: JSON and MATLAB .mat for the flight pipeline"
 $P export --probe Kirk --format json -o "$D/Kirk.cal.json" --db "$DB"
 $P export --probe Kirk --format mat -o "$D/Kirk.cal.mat" --db "$DB"
 $P probe show Kirk --db "$DB"
+echo "== probecal report calibration: Kirk's version 1 as a PDF, rendered headless"
+$P report calibration --probe Kirk -o "$D/Kirk-calibration.pdf" --png "$D/Kirk-calibration-p1.png" \
+  --db "$DB"
 PCF=tests/data/calibration/aeroprobe-nasa-16328/16328-1/16328-1_M100.csv
 echo "== probecal fit: real probe 16328-1 at Mach 0.10 (490 calibration points, 95 validation points)"
 $P fit --pcf "$PCF" -o "$D/16328-1.cal.json"

@@ -4,6 +4,7 @@
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -64,11 +65,15 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   left->addWidget(message_);
   left->addStretch();
   layout->addLayout(left, 0);
-  auto* maps = new QVBoxLayout;
+  auto* maps = new QGridLayout;
+  alpha_surface_ = new PlotView(this);
+  beta_surface_ = new PlotView(this);
   alpha_map_ = new PlotView(this);
   beta_map_ = new PlotView(this);
-  maps->addWidget(alpha_map_);
-  maps->addWidget(beta_map_);
+  maps->addWidget(alpha_surface_, 0, 0);
+  maps->addWidget(beta_surface_, 0, 1);
+  maps->addWidget(alpha_map_, 1, 0);
+  maps->addWidget(beta_map_, 1, 1);
   layout->addLayout(maps, 1);
 
   connect(fit_, &QPushButton::clicked, this, [this] { startFit(); });
@@ -189,6 +194,11 @@ void FitPanel::ShowValidation(const calibration::FitResult& fit) {
       text += QStringLiteral("\n  ") + QString::fromStdString(f);
   }
   message_->setText(text);
+  if (!fit.calibration.speeds.empty()) {
+    const auto& speed = fit.calibration.speeds.front();
+    DrawCoefficientSurface(alpha_surface_, speed, SurfaceOutput::kAlpha, tr("fitted alpha (deg)"));
+    DrawCoefficientSurface(beta_surface_, speed, SurfaceOutput::kBeta, tr("fitted beta (deg)"));
+  }
   DrawErrorMap(alpha_map_, v, true, tr("alpha error RMSE (deg)"));
   DrawErrorMap(beta_map_, v, false, tr("beta error RMSE (deg)"));
 }

@@ -61,7 +61,7 @@ void SweepPanel::AddMeasuredPoint(const calibration::SweepPoint& p) {
   const ProbeCoefficients c = ComputeCoefficients(CoefficientDefinition::kTreasterYocum, h);
   if (std::isfinite(c.cp_yaw) && std::isfinite(c.cp_pitch)) {
     spider_->graph(0)->addData(c.cp_yaw, c.cp_pitch);
-    if (points_received_ % 10 == 1) spider_->rescaleAxes();
+    spider_->rescaleAxes();
     spider_->replot(QCustomPlot::rpQueuedReplot);
   }
 }

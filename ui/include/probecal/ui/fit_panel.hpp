@@ -1,6 +1,7 @@
 // The Fit panel: the coefficient definition, surface method and order of a fit of the probe's
 // complete sweeps; the fit runs off the UI thread (cancellable); the validation table on points
-// the fit never saw, the gate verdict, and the alpha/beta error maps over the angle plane;
+// the fit never saw, the gate verdict, the fitted alpha/beta surfaces over the coefficient plane
+// and the alpha/beta error maps over the angle plane;
 // "Accept" stores the fit as the probe's next calibration version.
 #pragma once
 
@@ -72,6 +73,8 @@ class FitPanel : public QWidget {
   QPushButton* accept_;
   QLabel* message_;
   QTableWidget* table_;
+  PlotView* alpha_surface_;
+  PlotView* beta_surface_;
   PlotView* alpha_map_;
   PlotView* beta_map_;
   QFutureWatcher<FitOutcome> watcher_;
