@@ -1,9 +1,11 @@
 // `probecal gui --tour DIR [--plan PLAN.json]`: drives the workstation through a session on the
-// simulated rig (open, connect, home; a sweep of probe Kirk; fit and accept) and saves a
+// simulated rig (open, connect, home; a sweep of probe Kirk; fit and accept two versions and
+// compare them) and saves a
 // screenshot of each panel into DIR as the display shows it (run it under Xvfb: see
 // scripts/screenshots.sh). Settings go to a temporary folder, not the user's.
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDir>
 #include <QEventLoop>
 #include <QPixmap>
@@ -19,6 +21,7 @@
 #include "gui_tour.hpp"
 #include "probecal/ui/fit_panel.hpp"
 #include "probecal/ui/main_window.hpp"
+#include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
 #include "probecal/ui/sweep_panel.hpp"
@@ -110,6 +113,18 @@ int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path) 
   if (!RunUntil([&] { return fitted; }, 300) || !fit_ok) return fail(qPrintable(fit->lastError()));
   if (!fit->acceptFit()) return fail(qPrintable(fit->lastError()));
   if (!Shoot(w, fit, dir + QStringLiteral("/panel-fit.png"))) return 1;
+
+  // A second version with the local surfaces, compared with the first in the library.
+  fit->findChild<QComboBox*>(QStringLiteral("fit_method"))->setCurrentIndex(1);
+  fitted = false;
+  if (!fit->startFit()) return fail(qPrintable(fit->lastError()));
+  if (!RunUntil([&] { return fitted; }, 300) || !fit_ok) return fail(qPrintable(fit->lastError()));
+  if (!fit->acceptFit()) return fail(qPrintable(fit->lastError()));
+  ui::ProbeLibraryPanel* library = w.libraryPanel();
+  library->refresh();
+  library->selectProbe(QStringLiteral("Kirk"));
+  if (auto ok = library->compareVersions(1, 2); !ok) return fail(ok.error().ToString().c_str());
+  if (!Shoot(w, library, dir + QStringLiteral("/panel-library.png"))) return 1;
   w.close();
   return 0;
 }

@@ -11,6 +11,7 @@ add_library(probecal_ui
   src/sweep_panel_run.cpp
   src/sweep_panel_plots.cpp
   src/fit_panel.cpp
+  src/probe_library_panel.cpp
   src/calibration_plots.cpp
   src/report_writer.cpp
   src/calibration_report.cpp
@@ -21,6 +22,7 @@ add_library(probecal_ui
   include/probecal/ui/rig_panel.hpp
   include/probecal/ui/sweep_panel.hpp
   include/probecal/ui/fit_panel.hpp
+  include/probecal/ui/probe_library_panel.hpp
   include/probecal/ui/main_window.hpp
 )
 add_library(probecal::ui ALIAS probecal_ui)

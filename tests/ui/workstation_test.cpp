@@ -15,12 +15,14 @@
 
 #include <cmath>
 
+#include "probecal/calibration/calibration_file.hpp"
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/calibration/sweep_plan.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/fit_panel.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/main_window.hpp"
+#include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
 #include "probecal/ui/sweep_panel.hpp"
@@ -209,6 +211,54 @@ class WorkstationTest : public QObject {
     Click(w.rigPanel(), "home_rig");
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+  }
+
+  // The Probe library panel: add a probe, import a real Aeroprobe PCF file as its sweep, fit two
+  // versions in the Fit panel (polynomial, local), compare them, export each format.
+  void ProbeLibraryImportFitCompareExport() {
+    ui::MainWindow w(dir_.filePath(QStringLiteral("library.db")));
+    w.show();
+    ui::ProbeLibraryPanel* lib = w.libraryPanel();
+    w.tabs()->setCurrentWidget(lib);
+    QVERIFY(lib->addProbe(QStringLiteral("Spock"), QStringLiteral("16328-1")).has_value());
+    QCOMPARE(lib->selectedProbe(), QStringLiteral("Spock"));
+    const QString pcf = QStringLiteral(PROBECAL_SOURCE_DIR
+                                       "/tests/data/calibration/aeroprobe-nasa-16328/16328-1/"
+                                       "16328-1_M100.csv");
+    QVERIFY(lib->importPcf(pcf).has_value());
+    const auto again = lib->importPcf(pcf);  // the same file twice is refused
+    QVERIFY(!again.has_value());
+    QVERIFY2(again.error().message.find("sweep") != std::string::npos,
+             again.error().message.c_str());
+
+    ui::FitPanel* fit = w.fitPanel();
+    fit->setProbeName(QStringLiteral("Spock"));
+    QSignalSpy fitted(fit, &ui::FitPanel::fitFinished);
+    for (int method = 0; method < 2; ++method) {
+      fit->findChild<QComboBox*>(QStringLiteral("fit_method"))->setCurrentIndex(method);
+      Click(fit, "fit");
+      QVERIFY(fitted.wait(120000));
+      QVERIFY2(fitted.last().at(0).toBool(), qPrintable(fit->lastError()));
+      Click(fit, "accept");
+      QCOMPARE(fit->storedVersion(), method + 1);
+    }
+    lib->refresh();
+    lib->selectProbe(QStringLiteral("Spock"));
+    QCOMPARE(lib->versionCount(), 2);
+    QCOMPARE(lib->selectedVersion(), std::optional<int>(2));
+    QVERIFY(lib->details().contains(QStringLiteral("95 held-out points")));
+    QVERIFY(lib->compareVersions(1, 2).has_value());
+    QVERIFY(lib->comparePlot()->plottableCount() == 1);
+    for (const char* name : {"spock-v1.json", "spock-v1.csv", "spock-v1.mat"}) {
+      const QString path = dir_.filePath(QString::fromLatin1(name));
+      QVERIFY(lib->exportVersion(1, path).has_value());
+      QVERIFY(QFileInfo(path).size() > 500);
+    }
+    auto json = calibration::ReadCalibrationFile(
+        dir_.filePath(QStringLiteral("spock-v1.json")).toStdString());
+    QVERIFY(json.has_value());
+    QCOMPARE(json->calibration.probe.serial, std::string("16328-1"));
+    QVERIFY(!lib->exportVersion(1, dir_.filePath(QStringLiteral("spock.txt"))).has_value());
   }
 
   // First start: no rig configured -> the simulated rig is offered and chosen.

@@ -24,9 +24,10 @@ void Reset(PlotView* plot) {
   }
 }
 
-QCPColorMap* NewColorMap(PlotView* plot, const QString& title) {
+QCPColorMap* NewColorMap(PlotView* plot, const QString& title,
+                         QCPColorGradient::GradientPreset preset = QCPColorGradient::gpJet) {
   auto* map = new QCPColorMap(plot->xAxis, plot->yAxis);
-  QCPColorGradient gradient(QCPColorGradient::gpJet);
+  QCPColorGradient gradient(preset);
   gradient.setNanHandling(QCPColorGradient::nhTransparent);
   map->setGradient(gradient);
   map->setInterpolate(false);
@@ -36,6 +37,22 @@ QCPColorMap* NewColorMap(PlotView* plot, const QString& title) {
   map->setColorScale(scale);
   scale->setGradient(gradient);  // the scale's gradient is the one drawn
   return map;
+}
+
+// The colour range from the finite cells only (QCustomPlot's own bounds do not skip NaN cells).
+void SetFiniteDataRange(QCPColorMap* map, bool symmetric) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const int nx = map->data()->keySize(), ny = map->data()->valueSize();
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const double v = map->data()->cell(i, j);
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  }
+  if (!(lo <= hi)) lo = 0.0, hi = 1.0;
+  if (symmetric) hi = std::max(std::abs(lo), std::abs(hi)), lo = -hi;
+  if (hi - lo < 1e-12) lo -= 0.5e-12, hi += 0.5e-12;
+  map->setDataRange(QCPRange(lo, hi));
 }
 
 QCPGraph* Scatter(PlotView* plot, const QString& name, QCPScatterStyle::ScatterShape shape,
@@ -116,7 +133,7 @@ bool DrawCoefficientSurface(PlotView* plot, const SpeedCalibration& speed, Surfa
       map->data()->setCell(i, j, inside ? surface.Evaluate(cx, cy) : kNaN);
     }
   }
-  map->rescaleDataRange(true);
+  SetFiniteDataRange(map, false);
   plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
   plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
   plot->rescaleAxes();
@@ -154,7 +171,27 @@ void DrawErrorMap(PlotView* plot, const ValidationReport& report, bool alpha,
       map->data()->setCell(ix, iy, v);
     }
   }
-  map->rescaleDataRange(true);
+  SetFiniteDataRange(map, false);
+  plot->rescaleAxes();
+  plot->replot();
+}
+
+void DrawVersionDifference(PlotView* plot, const calibration::CompareReport& r,
+                           const QString& title) {
+  Reset(plot);
+  auto* map = NewColorMap(plot, title, QCPColorGradient::gpPolar);
+  map->data()->setSize(r.grid, r.grid);
+  map->data()->setRange(QCPRange(r.cp_yaw_range[0], r.cp_yaw_range[1]),
+                        QCPRange(r.cp_pitch_range[0], r.cp_pitch_range[1]));
+  map->data()->fill(kNaN);
+  for (const auto& pt : r.points) {
+    int i = 0, j = 0;
+    map->data()->coordToCell(pt.cp_yaw, pt.cp_pitch, &i, &j);
+    map->data()->setCell(i, j, pt.d_alpha_deg);
+  }
+  SetFiniteDataRange(map, true);
+  plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
+  plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
   plot->rescaleAxes();
   plot->replot();
 }

@@ -37,6 +37,10 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   order_ = new QSpinBox(this);
   order_->setRange(0, 8);
   order_->setSpecialValueText(tr("by cross-validation"));
+  probe_->setObjectName(QStringLiteral("fit_probe"));
+  definition_->setObjectName(QStringLiteral("fit_coefficients"));
+  method_->setObjectName(QStringLiteral("fit_method"));
+  order_->setObjectName(QStringLiteral("fit_order"));
   form->addRow(tr("Probe"), probe_);
   form->addRow(tr("Coefficients"), definition_);
   form->addRow(tr("Method"), method_);

@@ -7,6 +7,7 @@
 
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
 #include "probecal/ui/sweep_panel.hpp"
@@ -27,9 +28,11 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
   rig_panel_ = new RigPanel(rig_, this);
   sweep_panel_ = new SweepPanel(rig_, this);
   fit_panel_ = new FitPanel(this);
+  library_panel_ = new ProbeLibraryPanel(this);
   tabs_->addTab(rig_panel_, tr("Rig"));
   tabs_->addTab(sweep_panel_, tr("Sweep"));
   tabs_->addTab(fit_panel_, tr("Fit"));
+  tabs_->addTab(library_panel_, tr("Probe library"));
   setCentralWidget(tabs_);
 
   rig_panel_->setConfigPath(settings.value(QStringLiteral("rig/config")).toString());
@@ -38,6 +41,7 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
   }
   sweep_panel_->setStorePath(store_path_);
   fit_panel_->setStorePath(store_path_);
+  library_panel_->setStorePath(store_path_);
   const QString probe = settings.value(QStringLiteral("sweep/probe")).toString();
   if (!probe.isEmpty()) {
     sweep_panel_->setProbeName(probe);
@@ -53,6 +57,13 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
   });
   connect(fit_panel_, &FitPanel::calibrationStored, this, [this](const QString& p, int v) {
     statusBar()->showMessage(tr("%1: calibration version %2 stored").arg(p).arg(v));
+    library_panel_->refresh();
+    library_panel_->selectProbe(p);
+  });
+  connect(sweep_panel_, &SweepPanel::sweepFinished, library_panel_, &ProbeLibraryPanel::refresh);
+  connect(library_panel_, &ProbeLibraryPanel::libraryChanged, this, [this] {
+    sweep_panel_->setStorePath(store_path_);
+    fit_panel_->setStorePath(store_path_);
   });
   resize(1280, 800);
   restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());

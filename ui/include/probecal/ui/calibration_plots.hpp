@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "probecal/calibration/calibration_compare.hpp"
 #include "probecal/calibration/sweep_point.hpp"
 #include "probecal/core/probe_calibration.hpp"
 #include "probecal/core/validation.hpp"
@@ -24,6 +25,9 @@ void DrawSpider(PlotView* plot, const std::vector<calibration::SweepPoint>& poin
 // (alpha, beta) lie beyond the calibrated cone are left empty. False for local surfaces.
 bool DrawCoefficientSurface(PlotView* plot, const SpeedCalibration& speed, SurfaceOutput output,
                             const QString& title);
+// B - A in alpha of a version comparison over the coefficient plane (symmetric colour range).
+void DrawVersionDifference(PlotView* plot, const calibration::CompareReport& report,
+                           const QString& title);
 // The per-bin RMSE of alpha (or beta) over the (beta, alpha) plane.
 void DrawErrorMap(PlotView* plot, const ValidationReport& report, bool alpha, const QString& title);
 

@@ -11,6 +11,7 @@ class QTabWidget;
 namespace probecal::ui {
 
 class FitPanel;
+class ProbeLibraryPanel;
 class RigController;
 class RigPanel;
 class SweepPanel;
@@ -27,6 +28,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] RigPanel* rigPanel() const { return rig_panel_; }
   [[nodiscard]] SweepPanel* sweepPanel() const { return sweep_panel_; }
   [[nodiscard]] FitPanel* fitPanel() const { return fit_panel_; }
+  [[nodiscard]] ProbeLibraryPanel* libraryPanel() const { return library_panel_; }
   [[nodiscard]] QTabWidget* tabs() const { return tabs_; }
   [[nodiscard]] QString storePath() const { return store_path_; }
 
@@ -42,6 +44,7 @@ class MainWindow : public QMainWindow {
   RigPanel* rig_panel_;
   SweepPanel* sweep_panel_;
   FitPanel* fit_panel_;
+  ProbeLibraryPanel* library_panel_;
 };
 
 }  // namespace probecal::ui
