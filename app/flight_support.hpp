@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/flight_analysis.hpp"
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/core/flight/flight_config.hpp"
 #include "probecal/core/flight/flight_process.hpp"
@@ -21,10 +22,7 @@ namespace probecal::app {
 // NaN and infinities become null.
 nlohmann::json Num(double v);
 
-struct ResolvedCalibration {
-  calibration::CalibrationDocument document;
-  std::string probe_name, version, source;
-};
+using calibration::ResolvedCalibration;
 
 Result<ResolvedCalibration> ResolveCalibration(const flight::FlightConfig& config,
                                                const QCommandLineParser& parser);

@@ -16,6 +16,7 @@ add_library(probecal_calibration
   src/survey.cpp
   src/library_fit.cpp
   src/calibration_report.cpp
+  src/flight_analysis.cpp
 )
 add_library(probecal::calibration ALIAS probecal_calibration)
 target_include_directories(probecal_calibration PUBLIC
