@@ -48,13 +48,15 @@ int RunGui(int argc, char** argv) {
                     QStringLiteral("DIR")});
   parser.addOption({QStringLiteral("plan"), QStringLiteral("Sweep plan of the tour."),
                     QStringLiteral("PLAN.json")});
+  parser.addOption({QStringLiteral("flight"), QStringLiteral("Flight of the tour."),
+                    QStringLiteral("FLIGHT.json")});
   QStringList args = QApplication::arguments().mid(1);
   if (args.value(0) != QStringLiteral("gui")) args.prepend(QStringLiteral("gui"));
   int code = 0;
   if (!ParseOrExplain(parser, args, code)) return code;
   if (parser.isSet(QStringLiteral("tour"))) {
     return RunGuiTour(parser.value(QStringLiteral("tour")), parser.value(QStringLiteral("db")),
-                      parser.value(QStringLiteral("plan")));
+                      parser.value(QStringLiteral("plan")), parser.value(QStringLiteral("flight")));
   }
   ui::MainWindow window(parser.value(QStringLiteral("db")));
   window.show();

@@ -1,6 +1,6 @@
 // `probecal gui --tour DIR [--plan PLAN.json]`: drives the workstation through a session on the
 // simulated rig (open, connect, home; a sweep of probe Kirk; fit and accept two versions and
-// compare them) and saves a
+// compare them; the flight of --flight processed and bias-corrected) and saves a
 // screenshot of each panel into DIR as the display shows it (run it under Xvfb: see
 // scripts/screenshots.sh). Settings go to a temporary folder, not the user's.
 #include <QApplication>
@@ -20,6 +20,7 @@
 
 #include "gui_tour.hpp"
 #include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/flight_panel.hpp"
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
@@ -53,7 +54,8 @@ bool Shoot(ui::MainWindow& w, QWidget* panel, const QString& path) {
 
 }  // namespace
 
-int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path) {
+int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path,
+               const QString& flight_path) {
   QTemporaryDir settings;
   QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
   QDir().mkpath(dir);
@@ -125,6 +127,22 @@ int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path) 
   library->selectProbe(QStringLiteral("Kirk"));
   if (auto ok = library->compareVersions(1, 2); !ok) return fail(ok.error().ToString().c_str());
   if (!Shoot(w, library, dir + QStringLiteral("/panel-library.png"))) return 1;
+
+  if (!flight_path.isEmpty()) {
+    ui::FlightPanel* flight = w.flightPanel();
+    w.tabs()->setCurrentWidget(flight);
+    flight->setConfigPath(flight_path);
+    bool processed = false, processed_ok = false;
+    QObject::connect(flight, &ui::FlightPanel::processingFinished, [&](bool ok) {
+      processed = true;
+      processed_ok = ok;
+    });
+    if (!flight->startProcessing()) return fail(qPrintable(flight->lastError()));
+    if (!RunUntil([&] { return processed; }, 600) || !processed_ok) {
+      return fail(qPrintable(flight->lastError()));
+    }
+    if (!Shoot(w, flight, dir + QStringLiteral("/panel-flight.png"))) return 1;
+  }
   w.close();
   return 0;
 }

@@ -6,6 +6,7 @@
 namespace probecal::app {
 
 // Needs a QApplication. Returns the process exit code.
-int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path);
+int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path,
+               const QString& flight_path);
 
 }  // namespace probecal::app

@@ -10,5 +10,8 @@ command -v xvfb-run > /dev/null || { echo "screenshots: needs xvfb-run (apt-get 
 out=${1:-docs/images}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+"$exe" simulate-flight --scenario resources/flights/orbit-laminar.json --biases paper000 \
+  --duration 600 -o "$tmp/flight" > /dev/null
 env -u QT_QPA_PLATFORM xvfb-run -a -s "-screen 0 1400x860x24" \
-  "$exe" gui --tour "$out" --db "$tmp/tour.db" --plan resources/plans/demo-coarse.json
+  "$exe" gui --tour "$out" --db "$tmp/tour.db" --plan resources/plans/demo-coarse.json \
+  --flight "$tmp/flight/flight.json"

@@ -12,6 +12,8 @@ add_library(probecal_ui
   src/sweep_panel_plots.cpp
   src/fit_panel.cpp
   src/probe_library_panel.cpp
+  src/flight_panel.cpp
+  src/flight_plots.cpp
   src/calibration_plots.cpp
   src/report_writer.cpp
   src/calibration_report.cpp
@@ -23,6 +25,8 @@ add_library(probecal_ui
   include/probecal/ui/sweep_panel.hpp
   include/probecal/ui/fit_panel.hpp
   include/probecal/ui/probe_library_panel.hpp
+  include/probecal/ui/flight_panel.hpp
+  include/probecal/ui/flight_plots.hpp
   include/probecal/ui/main_window.hpp
 )
 add_library(probecal::ui ALIAS probecal_ui)

@@ -2,7 +2,8 @@
 # in virtual time (QtTest), and the live-plot benchmark's correctness side.
 add_executable(probecal_ui_tests workstation_test.cpp)
 set_target_properties(probecal_ui_tests PROPERTIES AUTOMOC ON)
-target_link_libraries(probecal_ui_tests PRIVATE probecal::ui probecal::calibration Qt6::Test)
+target_link_libraries(probecal_ui_tests PRIVATE probecal::ui probecal::calibration Qt6::Test
+                                                nlohmann_json::nlohmann_json)
 target_compile_definitions(probecal_ui_tests PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 probecal_target_defaults(probecal_ui_tests)
 add_test(NAME Ui.Workstation COMMAND probecal_ui_tests)

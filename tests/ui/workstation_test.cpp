@@ -10,16 +10,24 @@
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
+#include "probecal/core/file_io.hpp"
+
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/calibration/sweep_plan.hpp"
+#include "probecal/calibration/synthetic_flight_files.hpp"
+#include "probecal/core/sim/synthetic_flight.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/flight_panel.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/probe_library_panel.hpp"
@@ -259,6 +267,39 @@ class WorkstationTest : public QObject {
     QVERIFY(json.has_value());
     QCOMPARE(json->calibration.probe.serial, std::string("16328-1"));
     QVERIFY(!lib->exportVersion(1, dir_.filePath(QStringLiteral("spock.txt"))).has_value());
+  }
+
+  // The Flight panel on a synthetic 6-minute orbit with the paper's biases injected: processed off
+  // the UI thread, the Delta-epsilon table shows the biases recovered.
+  void FlightPanelCorrectsASyntheticOrbit() {
+    auto scenario = nlohmann::json::parse(
+        probecal::ReadFileBytes(PROBECAL_SOURCE_DIR "/resources/flights/orbit-laminar.json")
+            .value());
+    auto options = sim::ParseSimulationOptions(scenario);
+    QVERIFY2(options.has_value(), options ? "" : options.error().ToString().c_str());
+    options->duration_s = 360.0;
+    options->biases = sim::BiasOptions::Paper000();
+    auto flight = sim::SimulateFlight(*options);
+    QVERIFY(flight.has_value());
+    const QString dir = dir_.filePath(QStringLiteral("flight"));
+    QVERIFY(calibration::WriteSyntheticFlightFiles(*flight, dir.toStdString(), {}).has_value());
+
+    ui::MainWindow w(dir_.filePath(QStringLiteral("flight.db")));
+    w.show();
+    ui::FlightPanel* panel = w.flightPanel();
+    w.tabs()->setCurrentWidget(panel);
+    panel->setConfigPath(dir + QStringLiteral("/flight.json"));
+    QSignalSpy done(panel, &ui::FlightPanel::processingFinished);
+    Click(panel, "process_flight");
+    QVERIFY(panel->busy());
+    QVERIFY(done.wait(300000));
+    QVERIFY2(done.last().at(0).toBool(), qPrintable(panel->lastError()));
+    const auto& correction = *panel->outcome().analysis->correction;
+    QVERIFY(std::abs(correction.parameters.delta_theta_deg - (-6.4)) < 0.2);
+    QVERIFY(std::abs(correction.parameters.delta_gamma_deg - 2.1) < 0.2);
+    QVERIFY(std::abs(correction.parameters.zeta - 1.07) < 0.01);
+    QCOMPARE(panel->biasTable()->rowCount(), 5);
+    QVERIFY(panel->biasTable()->item(0, 1)->text().startsWith(QStringLiteral("-6.")));
   }
 
   // First start: no rig configured -> the simulated rig is offered and chosen.

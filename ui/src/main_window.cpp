@@ -7,6 +7,7 @@
 
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/ui/fit_panel.hpp"
+#include "probecal/ui/flight_panel.hpp"
 #include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
@@ -32,7 +33,9 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
   tabs_->addTab(rig_panel_, tr("Rig"));
   tabs_->addTab(sweep_panel_, tr("Sweep"));
   tabs_->addTab(fit_panel_, tr("Fit"));
+  flight_panel_ = new FlightPanel(this);
   tabs_->addTab(library_panel_, tr("Probe library"));
+  tabs_->addTab(flight_panel_, tr("Flight"));
   setCentralWidget(tabs_);
 
   rig_panel_->setConfigPath(settings.value(QStringLiteral("rig/config")).toString());
@@ -42,6 +45,8 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
   sweep_panel_->setStorePath(store_path_);
   fit_panel_->setStorePath(store_path_);
   library_panel_->setStorePath(store_path_);
+  flight_panel_->setStorePath(store_path_);
+  flight_panel_->setConfigPath(settings.value(QStringLiteral("flight/config")).toString());
   const QString probe = settings.value(QStringLiteral("sweep/probe")).toString();
   if (!probe.isEmpty()) {
     sweep_panel_->setProbeName(probe);
@@ -79,6 +84,7 @@ void MainWindow::SaveSettings() const {
   settings.setValue(QStringLiteral("rig/config"), rig_panel_->configPath());
   settings.setValue(QStringLiteral("rig/simulated"), rig_->simulated());
   settings.setValue(QStringLiteral("sweep/probe"), sweep_panel_->probeName());
+  settings.setValue(QStringLiteral("flight/config"), flight_panel_->configPath());
   settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
   settings.setValue(QStringLiteral("window/state"), saveState());
   settings.setValue(QStringLiteral("window/tab"), tabs_->currentIndex());

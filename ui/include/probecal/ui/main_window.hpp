@@ -11,6 +11,7 @@ class QTabWidget;
 namespace probecal::ui {
 
 class FitPanel;
+class FlightPanel;
 class ProbeLibraryPanel;
 class RigController;
 class RigPanel;
@@ -29,6 +30,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] SweepPanel* sweepPanel() const { return sweep_panel_; }
   [[nodiscard]] FitPanel* fitPanel() const { return fit_panel_; }
   [[nodiscard]] ProbeLibraryPanel* libraryPanel() const { return library_panel_; }
+  [[nodiscard]] FlightPanel* flightPanel() const { return flight_panel_; }
   [[nodiscard]] QTabWidget* tabs() const { return tabs_; }
   [[nodiscard]] QString storePath() const { return store_path_; }
 
@@ -45,6 +47,7 @@ class MainWindow : public QMainWindow {
   SweepPanel* sweep_panel_;
   FitPanel* fit_panel_;
   ProbeLibraryPanel* library_panel_;
+  FlightPanel* flight_panel_;
 };
 
 }  // namespace probecal::ui

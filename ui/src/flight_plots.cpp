@@ -1,0 +1,152 @@
+#include "probecal/ui/flight_plots.hpp"
+
+#include <cmath>
+
+#include "probecal/ui/plot_view.hpp"
+
+namespace probecal::ui {
+namespace {
+
+const QColor kBefore(150, 150, 150), kAfter(31, 119, 180), kReference(214, 39, 40);
+
+QCPGraph* Line(PlotView* plot, const QString& name, QColor colour, double width = 1.0) {
+  QCPGraph* g = plot->addGraph();
+  g->setName(name);
+  g->setPen(QPen(colour, width));
+  g->setAdaptiveSampling(true);
+  return g;
+}
+
+QString Num(double v, int digits) {
+  return std::isfinite(v) ? QString::number(v, 'f', digits) : QStringLiteral("-");
+}
+
+// Time axis: seconds from the first wind sample.
+void AddSpeed(QCPGraph* g, const flight::WindSeries& w, double t0) {
+  QVector<double> x, y;
+  x.reserve(static_cast<qsizetype>(w.size()));
+  y.reserve(static_cast<qsizetype>(w.size()));
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    x.push_back(w.time_unix_s[i] - t0);
+    y.push_back(w.speed[i]);  // NaN samples leave gaps
+  }
+  g->setData(x, y, true);
+}
+
+void Finish(PlotView* plot, const QString& x, const QString& y) {
+  plot->xAxis->setLabel(x);
+  plot->yAxis->setLabel(y);
+  plot->legend->setVisible(true);
+  plot->rescaleAxes();
+  plot->replot();
+}
+
+}  // namespace
+
+void DrawAlignedStreams(PlotView* plot, const calibration::FlightAnalysis& a) {
+  plot->clearGraphs();
+  const auto& al = a.aligned;
+  QVector<double> t, ground, air;
+  const auto& w = a.after ? *a.after : a.before;
+  for (std::size_t i = 0; i < al.size() && i < w.size(); ++i) {
+    t.push_back(al.time_s[i] - al.time_s.front());
+    ground.push_back(std::hypot(al.vn[i], al.ve[i]));
+    air.push_back(w.airspeed_mps[i]);
+  }
+  Line(plot, QObject::tr("INS ground speed"), QColor(44, 160, 44))->setData(t, ground, true);
+  Line(plot, QObject::tr("probe airspeed"), kAfter)->setData(t, air, true);
+  Finish(plot, QObject::tr("time (s)"), QObject::tr("speed (m/s)"));
+}
+
+void DrawWindBeforeAfter(PlotView* plot, const calibration::FlightAnalysis& a) {
+  plot->clearGraphs();
+  if (a.before.size() == 0) return;
+  const double t0 = a.before.time_unix_s.front();
+  AddSpeed(Line(plot, QObject::tr("before correction"), kBefore), a.before, t0);
+  if (a.after) AddSpeed(Line(plot, QObject::tr("after correction"), kAfter, 1.2), *a.after, t0);
+  if (a.reference) {
+    QCPGraph* g = Line(plot, QObject::tr("ground reference"), kReference);
+    g->setLineStyle(QCPGraph::lsNone);
+    g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, kReference, 5));
+    QVector<double> x, y;
+    for (std::size_t i = 0; i < a.reference->size(); ++i) {
+      x.push_back(a.reference->time_unix_s[i] - t0);
+      y.push_back(std::hypot(a.reference->u[i], a.reference->v[i]));
+    }
+    g->setData(x, y, true);
+  }
+  Finish(plot, QObject::tr("time (s)"), QObject::tr("horizontal wind (m/s)"));
+}
+
+void DrawSpeedSpectra(PlotView* plot, const calibration::FlightAnalysis& a) {
+  plot->clearGraphs();
+  plot->clearItems();
+  auto add = [&](const signal::Spectrum& s, const QString& name, QColor c) {
+    QVector<double> f(s.frequency_hz.begin(), s.frequency_hz.end());
+    QVector<double> d(s.density.begin(), s.density.end());
+    Line(plot, name, c, 1.2)->setData(f, d, true);
+  };
+  add(a.spectrum_before, QObject::tr("before"), kBefore);
+  if (a.after) add(a.spectrum_after, QObject::tr("after"), kAfter);
+  for (QCPAxis* axis : {plot->xAxis, plot->yAxis}) {
+    axis->setScaleType(QCPAxis::stLogarithmic);
+    axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  }
+  if (a.correction && a.correction->orbit_peak) {
+    auto* line = new QCPItemStraightLine(plot);
+    const double f = a.correction->orbit_peak->orbit_frequency_hz;
+    line->point1->setCoords(f, 1e-6);
+    line->point2->setCoords(f, 1e6);
+    line->setPen(QPen(kReference, 1, Qt::DashLine));
+  }
+  Finish(plot, QObject::tr("frequency (Hz)"), QObject::tr("PSD of horizontal speed (m^2/s^2/Hz)"));
+}
+
+void DrawAltitudeProfiles(PlotView* plot, const calibration::FlightAnalysis& a) {
+  plot->clearPlottables();
+  auto add = [&](const std::vector<bias::ProfileBin>& bins, const QString& name, QColor c) {
+    auto* curve = new QCPCurve(plot->xAxis, plot->yAxis);
+    curve->setName(name);
+    curve->setPen(QPen(c, 1.5));
+    curve->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, c, 4));
+    for (const auto& b : bins) curve->addData(b.speed_mps, b.altitude_m);
+  };
+  add(a.profile_before, QObject::tr("before"), kBefore);
+  if (a.after) add(a.profile_after, QObject::tr("after"), kAfter);
+  Finish(plot, QObject::tr("horizontal wind (m/s)"), QObject::tr("altitude (m)"));
+}
+
+QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a) {
+  QList<QStringList> rows{
+      {QObject::tr("parameter"), QObject::tr("estimate"), QObject::tr("uncertainty (1 sigma)")}};
+  if (!a.correction) return rows;
+  const auto& p = a.correction->parameters;
+  const auto u = bias::Uncertainty(*a.correction);
+  const double values[] = {p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg, p.zeta,
+                           p.delta_t_s};
+  const char* names[] = {"delta theta (pitch, deg)", "delta phi (roll, deg)",
+                         "delta gamma (heading, deg)", "zeta (dynamic pressure factor)",
+                         "delta t (probe lag, s)"};
+  const int digits[] = {3, 3, 3, 4, 3};
+  for (int k = 0; k < 5; ++k) {
+    rows.push_back({QObject::tr(names[k]), Num(values[k], digits[k]), Num(u[k], digits[k] + 1)});
+  }
+  return rows;
+}
+
+QList<QStringList> ReferenceTableRows(const calibration::FlightAnalysis& a) {
+  QList<QStringList> rows{{QObject::tr("vs ground reference"), QObject::tr("pairs"),
+                           QObject::tr("speed diff (m/s)"), QObject::tr("speed sd"),
+                           QObject::tr("speed r"), QObject::tr("direction diff (deg)")}};
+  auto add = [&](const char* name, const std::optional<bias::ReferenceComparison>& c) {
+    if (!c) return;
+    rows.push_back({QObject::tr(name), QString::number(c->speed.pairs),
+                    Num(c->speed.mean_difference, 3), Num(c->speed.sd_difference, 3),
+                    Num(c->speed.correlation, 3), Num(c->direction.mean_difference, 2)});
+  };
+  add("before correction", a.reference_before);
+  add("after correction", a.reference_after);
+  return rows;
+}
+
+}  // namespace probecal::ui
