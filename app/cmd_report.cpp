@@ -1,6 +1,7 @@
-// `probecal report calibration --probe NAME [--version N] -o REPORT.pdf [--png PAGE.png
-// [--page N]]`: the calibration report, rendered headless (QT_QPA_PLATFORM=offscreen unless set)
-// with the GUI's plot code. The PDF is written through QSaveFile: on any error no file is left.
+// `probecal report calibration --probe NAME [--version N] -o REPORT.pdf` and `probecal report
+// flight --config FLIGHT.json -o REPORT.pdf` (both with [--png PAGE.png [--page N]]): reports
+// rendered headless (QT_QPA_PLATFORM=offscreen unless set) with the GUI's plot code. The PDF is
+// written through QSaveFile: on any error no file is left.
 #include <QApplication>
 #include <QCommandLineParser>
 
@@ -9,7 +10,9 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "probecal/calibration/calibration_report.hpp"
+#include "probecal/calibration/flight_analysis.hpp"
 #include "probecal/ui/calibration_report.hpp"
+#include "probecal/ui/flight_report.hpp"
 #include "store_support.hpp"
 
 namespace probecal::app {
@@ -17,7 +20,36 @@ namespace {
 
 constexpr const char* kReportUsage =
     "usage: probecal report calibration --probe NAME [--version N] -o REPORT.pdf [--db LIB.db]\n"
+    "                                   [--png PAGE.png [--page N]]\n"
+    "       probecal report flight --config FLIGHT.json -o REPORT.pdf [--no-correct] [--db "
+    "LIB.db]\n"
     "                                   [--png PAGE.png [--page N]]\n";
+
+void AddPngOptions(QCommandLineParser& parser) {
+  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
+                    QStringLiteral("The PDF to write."),
+                    QStringLiteral("REPORT.pdf")});
+  parser.addOption({QStringLiteral("png"), QStringLiteral("Also write one page as PNG."),
+                    QStringLiteral("PAGE.png")});
+  parser.addOption({QStringLiteral("page"), QStringLiteral("Page for --png (1)."),
+                    QStringLiteral("N"), QStringLiteral("1")});
+}
+
+// Writes the PDF and, when asked, one page as PNG; returns the exit code.
+int WriteReport(const QCommandLineParser& parser, const ui::ReportWriter& report) {
+  bool page_ok = false;
+  const int page = parser.value(QStringLiteral("page")).toInt(&page_ok);
+  if (!page_ok || page < 1) return FailUsage("report", QStringLiteral("--page needs N >= 1"));
+  const QString out = parser.value(QStringLiteral("output"));
+  if (auto ok = report.writePdf(out); !ok) return Fail("report", ok.error(), kExitFailure);
+  if (parser.isSet(QStringLiteral("png"))) {
+    if (auto ok = report.writePng(parser.value(QStringLiteral("png")), page - 1); !ok) {
+      return Fail("report", ok.error(),
+                  ok.error().code == ErrorCode::kInvalidArgument ? kExitBadInput : kExitFailure);
+    }
+  }
+  return kExitOk;
+}
 
 int ReportCalibration(const QStringList& arguments) {
   QCommandLineParser parser;
@@ -28,13 +60,7 @@ int ReportCalibration(const QStringList& arguments) {
       {QStringLiteral("probe"), QStringLiteral("Probe name."), QStringLiteral("NAME")});
   parser.addOption({QStringLiteral("version"), QStringLiteral("Calibration version (latest)."),
                     QStringLiteral("N")});
-  parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
-                    QStringLiteral("The PDF to write."),
-                    QStringLiteral("REPORT.pdf")});
-  parser.addOption({QStringLiteral("png"), QStringLiteral("Also write one page as PNG."),
-                    QStringLiteral("PAGE.png")});
-  parser.addOption({QStringLiteral("page"), QStringLiteral("Page for --png (1)."),
-                    QStringLiteral("N"), QStringLiteral("1")});
+  AddPngOptions(parser);
   AddDbOption(parser);
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
@@ -49,25 +75,52 @@ int ReportCalibration(const QStringList& arguments) {
     version = parser.value(QStringLiteral("version")).toInt(&ok);
     if (!ok || *version < 1) return FailUsage("report", QStringLiteral("--version needs N >= 1"));
   }
-  bool page_ok = false;
-  const int page = parser.value(QStringLiteral("page")).toInt(&page_ok);
-  if (!page_ok || page < 1) return FailUsage("report", QStringLiteral("--page needs N >= 1"));
   auto store = OpenStore(parser);
   if (!store) return Fail("report", store.error());
   auto data = calibration::LoadCalibrationReport(
       *store, parser.value(QStringLiteral("probe")).toStdString(), version);
   if (!data) return Fail("report", data.error());
   auto report = ui::BuildCalibrationReport(*data);
-  const QString out = parser.value(QStringLiteral("output"));
-  if (auto ok = report->writePdf(out); !ok) return Fail("report", ok.error(), kExitFailure);
-  if (parser.isSet(QStringLiteral("png"))) {
-    if (auto ok = report->writePng(parser.value(QStringLiteral("png")), page - 1); !ok) {
-      return Fail("report", ok.error(),
-                  ok.error().code == ErrorCode::kInvalidArgument ? kExitBadInput : kExitFailure);
+  if (const int written = WriteReport(parser, *report); written != kExitOk) return written;
+  std::printf("%s: %d pages (probe %s version %d)\n",
+              qPrintable(parser.value(QStringLiteral("output"))), report->pageCount(),
+              data->probe.name.c_str(), data->record.version);
+  return kExitOk;
+}
+
+int ReportFlight(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "PDF report of a flight: alignment, the bias correction with its uncertainties, wind before "
+      "and after, spectra, profiles, ground-reference comparison."));
+  parser.addOption({QStringLiteral("config"), QStringLiteral("Flight configuration."),
+                    QStringLiteral("FLIGHT.json")});
+  parser.addOption({QStringLiteral("no-correct"), QStringLiteral("Skip the bias correction.")});
+  parser.addOption(
+      {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
+  AddPngOptions(parser);
+  AddDbOption(parser);
+  int code = 0;
+  if (!ParseOrExplain(parser, arguments, code)) return code;
+  for (const char* o : {"config", "output"}) {
+    if (!parser.isSet(QString::fromLatin1(o))) {
+      return FailUsage("report", QStringLiteral("--%1 is required").arg(o));
     }
   }
-  std::printf("%s: %d pages (probe %s version %d)\n", qPrintable(out), report->pageCount(),
-              data->probe.name.c_str(), data->record.version);
+  calibration::FlightAnalysisOptions options;
+  options.correct = !parser.isSet(QStringLiteral("no-correct"));
+  options.default_database =
+      parser.isSet(QStringLiteral("db"))
+          ? std::filesystem::path(parser.value(QStringLiteral("db")).toStdString())
+          : calibration::ProbeStore::DefaultPath();
+  auto analysis =
+      calibration::AnalyseFlight(parser.value(QStringLiteral("config")).toStdString(), options,
+                                 StderrProgress(parser.isSet(QStringLiteral("progress"))));
+  if (!analysis) return Fail("report", analysis.error());
+  auto report = ui::BuildFlightReport(*analysis);
+  if (const int written = WriteReport(parser, *report); written != kExitOk) return written;
+  std::printf("%s: %d pages (flight %s)\n", qPrintable(parser.value(QStringLiteral("output"))),
+              report->pageCount(), analysis->config.flight_id.c_str());
   return kExitOk;
 }
 
@@ -81,6 +134,7 @@ int RunReport(int argc, char** argv) {
   const QStringList args = QApplication::arguments().mid(2);  // after "report"
   const QString kind = args.value(0);
   if (kind == QStringLiteral("calibration")) return ReportCalibration(args);
+  if (kind == QStringLiteral("flight")) return ReportFlight(args);
   if (kind.isEmpty() || kind == QStringLiteral("--help") || kind == QStringLiteral("-h")) {
     std::fputs(kReportUsage, kind.isEmpty() ? stderr : stdout);
     return kind.isEmpty() ? kExitBadInput : kExitOk;

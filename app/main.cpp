@@ -34,7 +34,8 @@ constexpr const char* kUsage =
     "  log         info FILE | export FILE --messages ATT,GPS -o OUT.csv (DataFlash, ULog)\n"
     "  flight      process --config FLIGHT.json -o OUT.nc: aligned streams -> wind (NetCDF, CSV)\n"
     "  simulate-flight  a synthetic flight with known wind, in the real file formats\n"
-    "  report      calibration --probe NAME -o REPORT.pdf: PDF report, rendered headless\n"
+    "  report      calibration --probe NAME | flight --config FLIGHT.json, -o REPORT.pdf:\n"
+    "              PDF reports, rendered headless\n"
     "  version     print the version\n";
 
 }  // namespace

@@ -14,6 +14,7 @@ add_library(probecal_ui
   src/probe_library_panel.cpp
   src/flight_panel.cpp
   src/flight_plots.cpp
+  src/flight_report.cpp
   src/calibration_plots.cpp
   src/report_writer.cpp
   src/calibration_report.cpp

@@ -59,18 +59,45 @@ TEST_F(Cli, ReportCalibrationWritesAPdfAndAPngPage) {
   EXPECT_EQ(nobody.code, 2);
   EXPECT_NE(nobody.err.find("Spock"), std::string::npos) << nobody.err;
   EXPECT_FALSE(fs::exists(Path("spock.pdf")));
-  auto version = Probecal("report calibration --probe Kirk --version 7 -o '" + Path("v7.pdf") +
-                          "'" + db);
+  auto version =
+      Probecal("report calibration --probe Kirk --version 7 -o '" + Path("v7.pdf") + "'" + db);
   EXPECT_EQ(version.code, 2) << version.err;
   EXPECT_FALSE(fs::exists(Path("v7.pdf")));
   auto usage = Probecal("report calibration --probe Kirk" + db);
   EXPECT_EQ(usage.code, 2);
   EXPECT_NE(usage.err.find("--output"), std::string::npos) << usage.err;
   // An output folder that does not exist: named, nothing written.
-  auto folder = Probecal("report calibration --probe Kirk -o '" + Path("no/such/dir/r.pdf") + "'" +
-                         db);
+  auto folder =
+      Probecal("report calibration --probe Kirk -o '" + Path("no/such/dir/r.pdf") + "'" + db);
   EXPECT_NE(folder.code, 0);
   EXPECT_NE(folder.err.find("no/such/dir/r.pdf"), std::string::npos) << folder.err;
+}
+
+}  // namespace
+
+namespace {
+
+// `probecal report flight` on a synthetic orbit with the paper's biases injected.
+TEST_F(Cli, ReportFlightWritesAPdf) {
+  auto sim =
+      Probecal("simulate-flight --scenario '" + std::string(PROBECAL_SOURCE_DIR) +
+               "/resources/flights/orbit-laminar.json' --biases paper000 --duration 300 -o '" +
+               Path("flight") + "'");
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  auto report = Probecal("report flight --config '" + Path("flight/flight.json") + "' -o '" +
+                         Path("flight.pdf") + "' --png '" + Path("flight.png") + "' --page 2");
+  ASSERT_EQ(report.code, 0) << report.err;
+  EXPECT_NE(report.out.find("pages (flight "), std::string::npos) << report.out;
+  const std::string pdf = probecal::ReadFileBytes(Path("flight.pdf")).value_or("");
+  EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
+  EXPECT_GE(PdfPages(pdf), 2);
+  EXPECT_TRUE(fs::exists(Path("flight.png")));
+
+  auto missing =
+      Probecal("report flight --config '" + Path("nope.json") + "' -o '" + Path("nope.pdf") + "'");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(Path("nope.pdf")));
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ void DrawWindBeforeAfter(PlotView* plot, const calibration::FlightAnalysis& a) {
   if (a.reference) {
     QCPGraph* g = Line(plot, QObject::tr("ground reference"), kReference);
     g->setLineStyle(QCPGraph::lsNone);
-    g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, kReference, 5));
+    g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(214, 39, 40, 110), 3));
     QVector<double> x, y;
     for (std::size_t i = 0; i < a.reference->size(); ++i) {
       x.push_back(a.reference->time_unix_s[i] - t0);

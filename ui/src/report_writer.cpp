@@ -79,13 +79,17 @@ void ReportWriter::table(const QList<QStringList>& rows, const std::vector<doubl
     const QStringList row = rows[r];
     const bool header = r == 0;
     pages_.back().push_back([row, y, x, header](QCPPainter& p) {
-      p.setFont(Font(8, header));
+      const QFont font = Font(8, header);
+      const QFontMetrics metrics(font);
+      p.setFont(font);
       p.setPen(Qt::black);
       if (header)
         p.fillRect(QRect(x.front(), y, x.back() - x.front(), kRow), QColor(230, 230, 230));
       for (int c = 0; c < row.size() && c + 1 < static_cast<int>(x.size()); ++c) {
-        p.drawText(QRect(x[c] + 3, y, x[c + 1] - x[c] - 6, kRow),
-                   (c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter, row[c]);
+        const int width = x[c + 1] - x[c] - 6;
+        p.drawText(QRect(x[c] + 3, y, width, kRow),
+                   (c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter,
+                   metrics.elidedText(row[c], Qt::ElideMiddle, width));
       }
       p.setPen(QPen(QColor(180, 180, 180), 0.5));
       p.drawLine(QLineF(x.front(), y + kRow, x.back(), y + kRow));
