@@ -18,6 +18,7 @@
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/plot_view.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 
@@ -95,14 +96,9 @@ FitPanel::~FitPanel() {
 
 void FitPanel::setStorePath(const QString& path) {
   store_path_ = path;
-  auto store = calibration::ProbeStore::Open(path.toStdString());
-  if (!store) return ShowError(QString::fromStdString(store.error().ToString()));
-  const QString current = probe_->currentText();
-  probe_->clear();
-  if (auto probes = store->ListProbes()) {
-    for (const auto& p : *probes) probe_->addItem(QString::fromStdString(p.name));
+  if (auto ok = FillProbeNames(probe_, path, QString()); !ok) {
+    ShowError(QString::fromStdString(ok.error().ToString()));
   }
-  if (!current.isEmpty()) probe_->setCurrentText(current);
 }
 
 void FitPanel::setProbeName(const QString& name) { probe_->setCurrentText(name); }
@@ -243,8 +239,7 @@ bool FitPanel::acceptFit() {
 
 void FitPanel::ShowError(const QString& message) {
   last_error_ = message;
-  message_->setText(
-      QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+  message_->setText(ErrorHtml(message));
 }
 
 }  // namespace probecal::ui

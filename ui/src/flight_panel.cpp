@@ -17,6 +17,7 @@
 
 #include "probecal/ui/flight_plots.hpp"
 #include "probecal/ui/plot_view.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 namespace {
@@ -194,8 +195,7 @@ void FlightPanel::Show(const calibration::FlightAnalysis& a) {
 
 void FlightPanel::ShowError(const QString& message) {
   last_error_ = message;
-  message_->setText(
-      QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+  message_->setText(ErrorHtml(message));
 }
 
 }  // namespace probecal::ui

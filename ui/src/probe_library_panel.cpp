@@ -24,6 +24,7 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/plot_view.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 namespace {
@@ -262,9 +263,7 @@ void ProbeLibraryPanel::ShowDetails() {
 }
 
 void ProbeLibraryPanel::ShowMessage(const QString& text, bool error) {
-  message_->setText(
-      error ? QStringLiteral("<span style='color:#c00000'>%1</span>").arg(text.toHtmlEscaped())
-            : text.toHtmlEscaped());
+  message_->setText(error ? ErrorHtml(text) : text.toHtmlEscaped());
 }
 
 Status ProbeLibraryPanel::addProbe(const QString& name, const QString& serial) {

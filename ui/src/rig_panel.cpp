@@ -15,6 +15,7 @@
 
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/rig_controller.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 namespace {
@@ -235,8 +236,7 @@ void RigPanel::OnJobFinished(const QString& job, bool ok, const QString& message
 
 void RigPanel::ShowError(const QString& message) {
   last_error_ = message;
-  message_->setText(
-      QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+  message_->setText(ErrorHtml(message));
 }
 
 void RigPanel::UpdateEnabled() {

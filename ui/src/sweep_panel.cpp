@@ -20,6 +20,7 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 namespace {
@@ -180,14 +181,9 @@ QWidget* SweepPanel::BuildPlanEditor() {
 
 void SweepPanel::setStorePath(const QString& path) {
   store_path_ = path;
-  auto store = calibration::ProbeStore::Open(path.toStdString());
-  if (!store) return ShowError(QString::fromStdString(store.error().ToString()));
-  const QString current = probe_->currentText();
-  probe_->clear();
-  if (auto probes = store->ListProbes()) {
-    for (const auto& p : *probes) probe_->addItem(QString::fromStdString(p.name));
+  if (auto ok = FillProbeNames(probe_, path, QStringLiteral("Kirk")); !ok) {
+    return ShowError(QString::fromStdString(ok.error().ToString()));
   }
-  probe_->setCurrentText(current.isEmpty() ? QStringLiteral("Kirk") : current);
   RefreshInterrupted();
 }
 

@@ -9,6 +9,7 @@
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/sweep_panel.hpp"
+#include "widget_support.hpp"
 
 namespace probecal::ui {
 
@@ -154,8 +155,7 @@ void SweepPanel::SetState(State state) {
 
 void SweepPanel::ShowError(const QString& message) {
   last_error_ = message;
-  message_->setText(
-      QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped()));
+  message_->setText(ErrorHtml(message));
 }
 
 }  // namespace probecal::ui

@@ -1,0 +1,30 @@
+// Small helpers the panels share (private to probecal::ui).
+#pragma once
+
+#include <QComboBox>
+#include <QString>
+
+#include "probecal/calibration/probe_store.hpp"
+
+namespace probecal::ui {
+
+// A message in the panels' error style (red), escaped for rich text.
+inline QString ErrorHtml(const QString& message) {
+  return QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped());
+}
+
+// Fills an editable probe combo box with the library's probes, keeping the text typed (or
+// `fallback` when there was none). The error names the library.
+inline Status FillProbeNames(QComboBox* box, const QString& store_path, const QString& fallback) {
+  auto store = calibration::ProbeStore::Open(store_path.toStdString());
+  if (!store) return std::unexpected(store.error());
+  const QString current = box->currentText();
+  box->clear();
+  if (auto probes = store->ListProbes()) {
+    for (const auto& p : *probes) box->addItem(QString::fromStdString(p.name));
+  }
+  box->setCurrentText(current.isEmpty() ? fallback : current);
+  return {};
+}
+
+}  // namespace probecal::ui
