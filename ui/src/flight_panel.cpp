@@ -93,8 +93,7 @@ FlightPanel::FlightPanel(QWidget* parent) : QWidget(parent) {
   layout->addLayout(plots, 1);
 
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Flight configuration"), QString(),
-                                                      tr("Flight (*.json)"));
+    const QString path = OpenFileName(this, tr("Flight configuration"), tr("Flight (*.json)"));
     if (!path.isEmpty()) config_->setText(path);
   });
   connect(process_, &QPushButton::clicked, this, [this] { startProcessing(); });

@@ -4,8 +4,38 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QSettings>
 
 namespace probecal::ui {
+namespace {
+
+QString LastFolder() { return QSettings().value(QStringLiteral("folders/last")).toString(); }
+
+void RememberFolder(const QString& file) {
+  if (!file.isEmpty()) {
+    QSettings().setValue(QStringLiteral("folders/last"), QFileInfo(file).absolutePath());
+  }
+}
+
+}  // namespace
+
+QString OpenFileName(QWidget* parent, const QString& caption, const QString& filter) {
+  const QString path = QFileDialog::getOpenFileName(parent, caption, LastFolder(), filter);
+  RememberFolder(path);
+  return path;
+}
+
+QStringList OpenFileNames(QWidget* parent, const QString& caption, const QString& filter) {
+  const QStringList paths = QFileDialog::getOpenFileNames(parent, caption, LastFolder(), filter);
+  if (!paths.isEmpty()) RememberFolder(paths.front());
+  return paths;
+}
+
+QString SaveFileName(QWidget* parent, const QString& caption, const QString& filter) {
+  const QString path = QFileDialog::getSaveFileName(parent, caption, LastFolder(), filter);
+  RememberFolder(path);
+  return path;
+}
 
 PlotView::PlotView(QWidget* parent) : QCustomPlot(parent) {
   setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
@@ -44,7 +74,7 @@ void PlotView::contextMenuEvent(QContextMenuEvent* event) {
   QMenu menu(this);
   menu.addAction(tr("Reset view"), this, &PlotView::resetView);
   auto save = [this](const QString& filter) {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QString(), filter);
+    const QString path = SaveFileName(this, tr("Export plot"), filter);
     if (!path.isEmpty()) (void)exportTo(path);
   };
   menu.addAction(tr("Export PNG..."), this, [save] { save(QStringLiteral("PNG (*.png)")); });

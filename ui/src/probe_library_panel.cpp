@@ -115,8 +115,8 @@ ProbeLibraryPanel::ProbeLibraryPanel(QWidget* parent) : QWidget(parent) {
     }
   });
   connect(import, &QPushButton::clicked, this, [this] {
-    const QStringList files = QFileDialog::getOpenFileNames(
-        this, tr("Aeroprobe calibration files"), QString(), tr("PCF (*.csv *.pcf *.txt)"));
+    const QStringList files =
+        OpenFileNames(this, tr("Aeroprobe calibration files"), tr("PCF (*.csv *.pcf *.txt)"));
     for (const QString& f : files) {
       if (auto ok = importPcf(f); !ok) return ShowMessage(Str(ok.error().ToString()), true);
     }
@@ -142,7 +142,7 @@ ProbeLibraryPanel::ProbeLibraryPanel(QWidget* parent) : QWidget(parent) {
     connect(e.button, &QPushButton::clicked, this, [this, filter] {
       const auto v = selectedVersion();
       if (!v) return ShowMessage(tr("select a version to export"), true);
-      const QString path = QFileDialog::getSaveFileName(this, tr("Export"), QString(), filter);
+      const QString path = SaveFileName(this, tr("Export"), filter);
       if (path.isEmpty()) return;
       if (auto ok = exportVersion(*v, path); !ok) ShowMessage(Str(ok.error().ToString()), true);
     });

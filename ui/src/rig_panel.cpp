@@ -14,6 +14,7 @@
 #include <QVBoxLayout>
 
 #include "probecal/traverse/simulated_rig.hpp"
+#include "probecal/ui/plot_view.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "widget_support.hpp"
 
@@ -137,8 +138,8 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   layout->addStretch();
 
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Rig configuration"), QString(),
-                                                      tr("Rig configuration (*.json)"));
+    const QString path =
+        OpenFileName(this, tr("Rig configuration"), tr("Rig configuration (*.json)"));
     if (!path.isEmpty()) config_path_->setText(path);
   });
   connect(open_, &QPushButton::clicked, this, [this] { openRig(); });
@@ -162,6 +163,14 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   });
   connect(rig_, &RigController::statusChanged, this, &RigPanel::OnStatus);
   connect(rig_, &RigController::jobFinished, this, &RigPanel::OnJobFinished);
+  // During a sweep the device thread is busy: the points carry the measured stage angles.
+  connect(rig_, &RigController::sweepEvent, this, [this](const SweepEventData& e) {
+    if (!e.point) return;
+    pitch_->setText(tr("%1 deg  (sweep point %2)")
+                        .arg(e.point->measured_pitch_deg, 0, 'f', 3)
+                        .arg(e.point->index));
+    yaw_->setText(tr("%1 deg").arg(e.point->measured_yaw_deg, 0, 'f', 3));
+  });
   connect(rig_, &RigController::opened, this, &RigPanel::UpdateEnabled);
   connect(rig_, &RigController::closed, this, &RigPanel::UpdateEnabled);
   UpdateEnabled();

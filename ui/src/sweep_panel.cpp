@@ -20,6 +20,7 @@
 #include "probecal/core/file_io.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
+#include "probecal/ui/plot_view.hpp"
 #include "widget_support.hpp"
 
 namespace probecal::ui {
@@ -160,16 +161,14 @@ QWidget* SweepPanel::BuildPlanEditor() {
   connect(reference_every_, &QSpinBox::valueChanged, this, [this] { UpdatePreview(); });
   connect(probe_, &QComboBox::currentTextChanged, this, [this] { RefreshInterrupted(); });
   connect(load, &QPushButton::clicked, this, [this] {
-    const QString path =
-        QFileDialog::getOpenFileName(this, tr("Sweep plan"), QString(), tr("Plan (*.json)"));
+    const QString path = OpenFileName(this, tr("Sweep plan"), tr("Plan (*.json)"));
     if (path.isEmpty()) return;
     auto p = calibration::ReadSweepPlan(path.toStdString());
     if (!p) return ShowError(QString::fromStdString(p.error().ToString()));
     setPlan(*p);
   });
   connect(save, &QPushButton::clicked, this, [this] {
-    const QString path =
-        QFileDialog::getSaveFileName(this, tr("Sweep plan"), QString(), tr("Plan (*.json)"));
+    const QString path = SaveFileName(this, tr("Sweep plan"), tr("Plan (*.json)"));
     if (path.isEmpty()) return;
     if (auto ok = WriteFileAtomically(path.toStdString(), calibration::WriteSweepPlan(plan()));
         !ok) {

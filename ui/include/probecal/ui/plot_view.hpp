@@ -10,6 +10,12 @@
 
 namespace probecal::ui {
 
+// File dialogs that start in the folder last used by any dialog of the workstation (kept in
+// QSettings as folders/last) and remember the folder chosen. Empty: cancelled.
+QString OpenFileName(QWidget* parent, const QString& caption, const QString& filter);
+QStringList OpenFileNames(QWidget* parent, const QString& caption, const QString& filter);
+QString SaveFileName(QWidget* parent, const QString& caption, const QString& filter);
+
 class PlotView : public QCustomPlot {
   Q_OBJECT
 
