@@ -128,7 +128,15 @@ TEST_F(Cli, BadInputGivesExitTwoFileLineAndNoOutput) {
 }
 
 TEST_F(Cli, UsageErrorsAndGate) {
-  EXPECT_EQ(Probecal("").code, 2);
+  // No command opens the window; without a display that is a clear error, not a Qt abort.
+  const std::string no_display =
+      std::string("env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM '") + PROBECAL_EXE +
+      "' 2>'" + Path("gui.err") + "'";
+  const int status = std::system(no_display.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_NE(probecal::ReadFileBytes(Path("gui.err")).value_or("").find("no display"),
+            std::string::npos);
+  EXPECT_EQ(Probecal("--help").code, 0);
   EXPECT_EQ(Probecal("frobnicate").code, 2);
   EXPECT_EQ(Probecal("fit").code, 2);
   EXPECT_EQ(Probecal("fit --pcf '" + kPcf + "' --order 12").code, 2);
