@@ -71,6 +71,7 @@ class RigSession::Worker {
         std::chrono::duration<double>(session_.options_.idle_poll_s));
     while (!stop.stop_requested()) {
       std::optional<Job> job;
+      std::stop_token job_stop;
       {
         std::unique_lock lock(mutex_);
         if (queue_.empty()) {
@@ -83,6 +84,7 @@ class RigSession::Worker {
           queue_.pop_front();
           running_ = true;
           current_stop_ = std::stop_source{};
+          job_stop = current_stop_.get_token();
         }
       }
       if (!job) {  // idle: virtual time follows real time, then a status poll
@@ -91,7 +93,7 @@ class RigSession::Worker {
         continue;
       }
       session_.PublishStatus(job->name);
-      const Status outcome = job->run(current_stop_.get_token());
+      const Status outcome = job->run(job_stop);
       if (session_.callbacks_.on_job_done) session_.callbacks_.on_job_done(job->name, outcome);
       session_.PublishStatus("");
       {
