@@ -148,6 +148,47 @@ TEST(PitchYawTraverse, StopRequestDeceleratesAndKeepsTheReference) {
   EXPECT_TRUE(st->pitch.homed);
 }
 
+// Issue #8: the latched emergency stop kills a move at the next poll (not a decelerating stop),
+// unhomes both axes, refuses moves while latched and after release until the traverse is homed.
+TEST(PitchYawTraverse, LatchedEmergencyStopKillsTheMoveAndRefusesUntilHomed) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  auto estop = std::make_shared<EmergencyStop>();
+  rig.traverse->SetEmergencyStop(estop);
+  // Pressed 1 s into the move, on the clock itself (quiescers run at every advance).
+  const Nanoseconds press = rig.clock->Now() + FromSeconds(1.0);
+  const int id = rig.clock->AddQuiescer([&] {
+    if (!estop->latched() && rig.clock->Now() >= press) estop->Trigger(rig.clock->Now());
+  });
+  const auto r = rig.traverse->MoveToStage({15.0, 0.0});
+  rig.clock->RemoveQuiescer(id);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kCancelled);
+  EXPECT_NE(r.error().message.find("emergency stop"), std::string::npos) << r.error().message;
+  EXPECT_EQ(rig.fake->kills, 1);
+  EXPECT_EQ(rig.fake->stops, 0);  // killed, not decelerated
+  ASSERT_TRUE(estop->killed_at().has_value());
+  EXPECT_LE(ToSeconds(*estop->killed_at() - estop->triggered_at()),
+            rig.traverse->config().pitch.poll_interval_s + 1e-9);
+  auto st = rig.traverse->QueryStatus();
+  ASSERT_TRUE(st);
+  EXPECT_FALSE(st->pitch.moving);
+  EXPECT_FALSE(st->pitch.homed);
+  EXPECT_FALSE(st->yaw.homed);
+  EXPECT_LT(st->pitch.position_deg, 0.0);  // stopped on the way from -25 to 15 deg
+
+  auto latched = rig.traverse->Home();
+  ASSERT_FALSE(latched);
+  EXPECT_NE(latched.error().message.find("release"), std::string::npos);
+  estop->Release();
+  auto unhomed = rig.traverse->MoveToStage({15.0, 0.0});
+  ASSERT_FALSE(unhomed);
+  EXPECT_NE(unhomed.error().message.find("home"), std::string::npos);
+  ASSERT_TRUE(rig.traverse->Home());
+  EXPECT_TRUE(rig.traverse->MoveToStage({15.0, 0.0}));
+}
+
 TEST(AxisConfig, Validation) {
   AxisConfig a;
   EXPECT_TRUE(a.Validate());

@@ -191,6 +191,7 @@ Status Axis::StopAndSettle() {
       return std::unexpected(st.error());
     }
     if (!st->moving) break;
+    if (EmergencyStopLatched()) return KillForEmergencyStop();  // pressed while decelerating
     if (clock_->Now() > deadline) {
       (void)controller_->Kill();
       homed_ = false;
