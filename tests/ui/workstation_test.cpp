@@ -183,6 +183,17 @@ class WorkstationTest : public QObject {
     QCOMPARE(jobs.last().at(0).toString(), QStringLiteral("jog"));
     QCOMPARE(jobs.last().at(1).toBool(), false);
     QVERIFY(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop")));
+    // The Rig panel followed the jog while it ran: snapshots of the move in progress.
+    int in_motion = 0;
+    for (const auto& s : status) {
+      const auto snap = s.at(0).value<calibration::RigSnapshot>();
+      if (!snap.in_motion || !snap.status) continue;
+      QCOMPARE(QString::fromStdString(snap.job), QStringLiteral("jog"));
+      const double p = snap.status->pitch.position_deg;
+      QVERIFY2(p >= start - 1e-6 && p < start + 19.0, qPrintable(QString::number(p)));
+      ++in_motion;
+    }
+    QVERIFY(in_motion >= 1);  // at most one per 50 ms of real time (RigSession tests count them)
     // The first snapshot after the job: taken right after the kill, before any idle time.
     // The first snapshot after the job carries the press and kill times of the latch.
     auto latch = [&]() -> std::optional<calibration::RigSnapshot> {
@@ -219,6 +230,16 @@ class WorkstationTest : public QObject {
     Click(w.rigPanel(), "home_rig");
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    // From the reference switches (beyond the soft limits) a small jog of one axis works: it
+    // moves towards the range and leaves the other axis at its switch.
+    w.findChild<QComboBox*>(QStringLiteral("sim_speed"))->setCurrentIndex(0);
+    w.findChild<QDoubleSpinBox*>(QStringLiteral("jog_step"))->setValue(1.0);
+    const traverse::StageAngles home = sim->TrueStage();
+    Click(w.rigPanel(), "jog_pitch_plus");
+    QVERIFY(jobs.wait(30000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    QVERIFY(std::abs(sim->TrueStage().pitch_deg - (home.pitch_deg + 1.0)) < 0.05);
+    QVERIFY(std::abs(sim->TrueStage().yaw_deg - home.yaw_deg) < 1e-9);
   }
 
   // The Probe library panel: add a probe, import a real Aeroprobe PCF file as its sweep, fit two

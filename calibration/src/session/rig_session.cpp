@@ -17,6 +17,10 @@ Status RigSessionOptions::Validate() const {
   if (!(idle_poll_s > 0.0 && idle_poll_s <= 10.0)) {
     return MakeError(ErrorCode::kInvalidArgument, "rig session: idle poll must be in (0, 10] s");
   }
+  if (!(motion_publish_s >= 0.0 && motion_publish_s <= 10.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "rig session: motion snapshots must be at most 10 s apart");
+  }
   if (!(sim_pace >= 0.0 && sim_pace <= 100.0)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "rig session: simulation pace must be in [0, 100]");
@@ -92,8 +96,11 @@ class RigSession::Worker {
         session_.PublishStatus("");
         continue;
       }
+      session_.job_running_ = job->name;
+      session_.last_motion_publish_.reset();
       session_.PublishStatus(job->name);
       const Status outcome = job->run(job_stop);
+      session_.job_running_.clear();
       if (session_.callbacks_.on_job_done) session_.callbacks_.on_job_done(job->name, outcome);
       session_.PublishStatus("");
       {
@@ -147,6 +154,9 @@ Result<std::unique_ptr<RigSession>> RigSession::Open(RigSessionOptions options,
   if (!rig) return std::unexpected(rig.error());
   s->rig_ = std::make_unique<traverse::Rig>(std::move(*rig));
   s->rig_->traverse->SetEmergencyStop(s->estop_);
+  RigSession* self = s.get();
+  s->rig_->traverse->SetMotionObserver(
+      [self](const traverse::TraverseStatus& st) { self->PublishMotion(st); });
   s->options_ = std::move(options);
   s->worker_ = std::make_unique<Worker>(*s);
   return s;
@@ -177,6 +187,22 @@ void RigSession::PublishStatus(const std::string& job) {
     auto st = rig_->traverse->QueryStatus();
     if (st) snap.status = *st;
   }
+  callbacks_.on_status(snap);
+}
+
+void RigSession::PublishMotion(const traverse::TraverseStatus& status) {
+  if (!callbacks_.on_status) return;
+  const auto now = std::chrono::steady_clock::now();
+  const auto gap = std::chrono::duration<double>(options_.motion_publish_s);
+  if (last_motion_publish_ && now - *last_motion_publish_ < gap) return;
+  last_motion_publish_ = now;
+  RigSnapshot snap;
+  snap.time_s = ToSeconds(clock_->Now());
+  snap.estop_latched = estop_->latched();
+  snap.connected = connected_;
+  snap.job = job_running_;
+  snap.status = status;
+  snap.in_motion = true;
   callbacks_.on_status(snap);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "fake_motion_controller.hpp"
 #include "probecal/core/units.hpp"
@@ -84,6 +85,35 @@ TEST(PitchYawTraverse, SoftLimitsAndBacklash) {
   const int again = rig.fake->moves;
   ASSERT_TRUE(rig.traverse->MoveToStage({4.0, 0.0}));  // upwards: straight in
   EXPECT_EQ(rig.fake->moves - again, 1);
+}
+
+// Issue #8 (found jogging the simulated rig from the Rig panel): the reference switches lie
+// beyond the soft limits, so right after homing a jog of one axis must move it towards the
+// range in steps of any size, and must leave the other axis standing at its switch.
+TEST(PitchYawTraverse, FromBeyondTheSoftLimitsMovesOnlyTowardsThem) {
+  Rig rig;  // pitch home -25, limits [-20, 20]; yaw home -35, limits [-30, 30]
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  const int before = rig.fake->moves;
+  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -35.0}));  // one degree up; yaw stays
+  EXPECT_EQ(rig.fake->moves - before, 1);
+  auto st = rig.traverse->QueryStatus();
+  EXPECT_NEAR(st->pitch.position_deg, -24.0, 0.018 + 1e-9);
+  EXPECT_DOUBLE_EQ(st->yaw.position_deg, -35.0);
+  auto away = rig.traverse->MoveToStage({-24.5, -35.0});  // back towards the switch
+  ASSERT_FALSE(away);
+  EXPECT_EQ(away.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(away.error().message.find("only moves towards"), std::string::npos)
+      << away.error().message;
+  EXPECT_FALSE(rig.traverse->halted());
+  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -31.0}));  // yaw towards its range
+  ASSERT_TRUE(rig.traverse->MoveToStage({0.0, 0.0}));      // into the range
+  auto out = rig.traverse->MoveToStage({-21.0, 0.0});      // from inside, no way out
+  ASSERT_FALSE(out);
+  EXPECT_EQ(out.error().message.find("only moves towards"), std::string::npos);
+  EXPECT_NE(out.error().message.find("soft limits"), std::string::npos);
+  EXPECT_FALSE(rig.traverse->MoveToStage({std::nan(""), 0.0}));
+  EXPECT_FALSE(rig.traverse->MoveToStage({0.0, INFINITY}));
 }
 
 TEST(PitchYawTraverse, LostReplyHaltsUnhomesAndIsReportedOnce) {
@@ -187,6 +217,51 @@ TEST(PitchYawTraverse, LatchedEmergencyStopKillsTheMoveAndRefusesUntilHomed) {
   EXPECT_NE(unhomed.error().message.find("home"), std::string::npos);
   ASSERT_TRUE(rig.traverse->Home());
   EXPECT_TRUE(rig.traverse->MoveToStage({15.0, 0.0}));
+}
+
+// Issue #8: the motion observer shows a move while it runs (the Rig panel's live positions):
+// one call per poll with both axes, the moving one advancing, none during the reference run.
+TEST(PitchYawTraverse, MotionObserverFollowsTheMoveWithBothAxes) {
+  Rig rig;
+  std::vector<TraverseStatus> seen;
+  rig.traverse->SetMotionObserver([&](const TraverseStatus& s) { seen.push_back(s); });
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  EXPECT_TRUE(seen.empty());  // reference runs are not shown
+  ASSERT_TRUE(rig.traverse->MoveToStage({15.0, 5.0}));
+  ASSERT_GT(seen.size(), 20u);  // 40 + 40 deg at 5 deg/s, polled every 50 ms
+  std::size_t pitch_moving = 0;
+  std::size_t yaw_moving = 0;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const TraverseStatus& s = seen[i];
+    EXPECT_TRUE(s.pitch.homed && s.yaw.homed);
+    if (i > 0) {  // pitch first, then yaw, each only forwards (approach from below)
+      EXPECT_GE(s.pitch.position_deg, seen[i - 1].pitch.position_deg);
+      EXPECT_GE(s.yaw.position_deg, seen[i - 1].yaw.position_deg);
+    }
+    if (s.pitch.moving) {
+      ++pitch_moving;
+      EXPECT_DOUBLE_EQ(s.yaw.position_deg, -35.0);  // yaw waits at its home switch
+      EXPECT_GT(s.pitch.position_deg, -25.0 - 1e-9);
+      EXPECT_LT(s.pitch.position_deg, 15.0 + 1e-9);
+    }
+    if (s.yaw.moving) {
+      ++yaw_moving;
+      EXPECT_NEAR(s.pitch.position_deg, 15.0, 0.02);
+      EXPECT_LT(s.yaw.position_deg, 5.0 + 1e-9);
+    }
+    const FlowAngles flow = rig.traverse->config().kinematics.FlowFromStage(
+        StageAngles{s.pitch.position_deg, s.yaw.position_deg});
+    EXPECT_DOUBLE_EQ(s.flow.alpha_rad, flow.alpha_rad);
+    EXPECT_DOUBLE_EQ(s.flow.beta_rad, flow.beta_rad);
+  }
+  EXPECT_GT(pitch_moving, 10u);
+  EXPECT_GT(yaw_moving, 10u);
+  // Without an observer nothing is called.
+  rig.traverse->SetMotionObserver({});
+  const std::size_t before = seen.size();
+  ASSERT_TRUE(rig.traverse->MoveToStage({0.0, 0.0}));
+  EXPECT_EQ(seen.size(), before);
 }
 
 TEST(AxisConfig, Validation) {

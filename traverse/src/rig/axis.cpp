@@ -94,16 +94,29 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
                                  "axis " + config_.name + ": not homed; home before moving",
                                  std::string(controller_->port()), 0, -1});
   }
-  if (!(deg >= config_.min_deg && deg <= config_.max_deg)) {
-    return std::unexpected(Error{ErrorCode::kInvalidArgument,
-                                 "axis " + config_.name + ": " + Fixed(deg, 3) +
-                                     " deg outside the soft limits [" + Fixed(config_.min_deg, 2) +
-                                     ", " + Fixed(config_.max_deg, 2) + "]",
-                                 std::string(controller_->port()), 0, -1});
-  }
-  const std::int64_t target = StepsFor(deg);
   auto st = controller_->QueryStatus(config_.motor);
   if (!st) return std::unexpected(st.error());
+  const double from = DegreesFor(st->position_steps);
+  // Where the axis stands already nothing moves, even beyond the soft limits (the axis a jog
+  // leaves alone, still at its reference switch).
+  if (std::abs(deg - from) * config_.steps_per_degree < 0.5 &&
+      StepsFor(deg) == st->position_steps) {
+    return {};
+  }
+  const bool inside = deg >= config_.min_deg && deg <= config_.max_deg;
+  // Beyond the limits (after homing at a switch outside them) only moves towards them.
+  const bool towards = (from < config_.min_deg && deg > from && deg < config_.min_deg) ||
+                       (from > config_.max_deg && deg < from && deg > config_.max_deg);
+  if (!inside && !towards) {
+    const bool beyond = from < config_.min_deg || from > config_.max_deg;
+    return std::unexpected(
+        Error{ErrorCode::kInvalidArgument,
+              "axis " + config_.name + ": " + Fixed(deg, 3) + " deg outside the soft limits [" +
+                  Fixed(config_.min_deg, 2) + ", " + Fixed(config_.max_deg, 2) + "]" +
+                  (beyond ? "; from " + Fixed(from, 3) + " deg only moves towards them" : ""),
+              std::string(controller_->port()), 0, -1});
+  }
+  const std::int64_t target = StepsFor(deg);
   const std::int64_t backlash = std::llround(config_.backlash_deg * config_.steps_per_degree);
   // Approach from below: a target below the current position is first overshot downwards.
   const bool from_below = config_.approach == ApproachSide::kFromBelow;
@@ -144,6 +157,7 @@ Status Axis::WaitForStandstill(std::int64_t target, double planned_s, int direct
       homed_ = false;
       return std::unexpected(st.error());
     }
+    if (observer_ && !homing) observer_(StatusFrom(*st));  // the last one stands still
     if (st->fault_code != 0) {
       homed_ = false;
       return std::unexpected(
@@ -221,17 +235,21 @@ Status Axis::RefuseIfEmergencyStopped() const {
       std::string(controller_->port()), 0, -1});
 }
 
+AxisStatus Axis::StatusFrom(const MotorStatus& st) const {
+  AxisStatus a;
+  a.position_steps = st.position_steps;
+  a.position_deg = DegreesFor(st.position_steps);
+  a.moving = st.moving;
+  a.homed = homed_ && st.homed;
+  a.limit_positive = st.limit_positive;
+  a.limit_negative = st.limit_negative;
+  return a;
+}
+
 Result<AxisStatus> Axis::QueryStatus() {
   auto st = controller_->QueryStatus(config_.motor);
   if (!st) return std::unexpected(st.error());
-  AxisStatus a;
-  a.position_steps = st->position_steps;
-  a.position_deg = DegreesFor(st->position_steps);
-  a.moving = st->moving;
-  a.homed = homed_ && st->homed;
-  a.limit_positive = st->limit_positive;
-  a.limit_negative = st->limit_negative;
-  return a;
+  return StatusFrom(*st);
 }
 
 }  // namespace probecal::traverse

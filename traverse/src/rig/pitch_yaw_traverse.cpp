@@ -57,6 +57,8 @@ Status PitchYawTraverse::RefuseIfHalted() const {
 
 Status PitchYawTraverse::Home(std::stop_token stop) {
   halt_.reset();
+  last_pitch_.reset();  // step counts before the reference run mean nothing after it
+  last_yaw_.reset();
   if (auto ok = pitch_.Home(stop); !ok) return Guard(ok);
   return Guard(yaw_.Home(stop));
 }
@@ -68,6 +70,8 @@ Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token s
                                  "traverse not homed; home before moving",
                                  std::string(controller_->port()), 0, -1});
   }
+  // The observer shows both axes: learn the one that may not move before the other does.
+  if (observer_ && (!last_pitch_ || !last_yaw_)) (void)QueryStatus();
   if (auto ok = pitch_.MoveTo(stage.pitch_deg, stop); !ok) return Guard(ok);
   return Guard(yaw_.MoveTo(stage.yaw_deg, stop));
 }
@@ -86,17 +90,39 @@ void PitchYawTraverse::SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) {
   yaw_.SetEmergencyStop(std::move(estop));
 }
 
-Result<TraverseStatus> PitchYawTraverse::QueryStatus() {
+void PitchYawTraverse::SetMotionObserver(MotionObserver observer) {
+  observer_ = std::move(observer);
+  if (!observer_) {
+    pitch_.SetMotionObserver({});
+    yaw_.SetMotionObserver({});
+    return;
+  }
+  pitch_.SetMotionObserver([this](const AxisStatus& s) { Observe(s, true); });
+  yaw_.SetMotionObserver([this](const AxisStatus& s) { Observe(s, false); });
+}
+
+void PitchYawTraverse::Observe(const AxisStatus& status, bool is_pitch) {
+  (is_pitch ? last_pitch_ : last_yaw_) = status;
+  if (observer_ && last_pitch_ && last_yaw_) observer_(Compose(*last_pitch_, *last_yaw_));
+}
+
+TraverseStatus PitchYawTraverse::Compose(const AxisStatus& pitch, const AxisStatus& yaw) const {
   TraverseStatus s;
+  s.pitch = pitch;
+  s.yaw = yaw;
+  s.flow = config_.kinematics.FlowFromStage(StageAngles{pitch.position_deg, yaw.position_deg});
+  s.halted = halt_.has_value();
+  return s;
+}
+
+Result<TraverseStatus> PitchYawTraverse::QueryStatus() {
   auto p = pitch_.QueryStatus();
   if (!p) return std::unexpected(p.error());
   auto y = yaw_.QueryStatus();
   if (!y) return std::unexpected(y.error());
-  s.pitch = *p;
-  s.yaw = *y;
-  s.flow = config_.kinematics.FlowFromStage(StageAngles{p->position_deg, y->position_deg});
-  s.halted = halt_.has_value();
-  return s;
+  last_pitch_ = *p;
+  last_yaw_ = *y;
+  return Compose(*p, *y);
 }
 
 }  // namespace probecal::traverse

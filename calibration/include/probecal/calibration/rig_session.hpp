@@ -34,6 +34,9 @@ struct RigSessionOptions {
   double sim_q_pa = 600.0;
   std::shared_ptr<Clock> clock;  // default: a VirtualClock when simulated, else the steady clock
   double idle_poll_s = 0.25;     // status polls while idle (real seconds)
+  // While a move runs, a snapshot with the positions at most this often (real seconds; 0: at
+  // every poll of the axis), so the operator sees the stage travel.
+  double motion_publish_s = 0.05;
   // Simulated rig: real seconds per rig second (VirtualClock::SetPace); 0 runs as fast as the
   // simulators answer, 1 in real time (an operator watching, the e-stop test).
   double sim_pace = 0.0;
@@ -49,6 +52,8 @@ struct RigSnapshot {
   std::optional<double> estop_kill_s;   // rig clock when it killed a move, if one was running
   bool connected = false;
   std::string job;  // the job running, empty when idle
+  // The snapshot was taken by a move in progress (its positions then change while the job runs).
+  bool in_motion = false;
 };
 
 struct RigSessionCallbacks {  // all called on the device thread
@@ -111,7 +116,8 @@ class RigSession {
   class Worker;
   RigSession() = default;
   void Post(std::string name, std::function<Status(std::stop_token)> job);
-  void PublishStatus(const std::string& job);  // device thread
+  void PublishStatus(const std::string& job);                  // device thread
+  void PublishMotion(const traverse::TraverseStatus& status);  // device thread, during a move
 
   RigSessionOptions options_;
   RigSessionCallbacks callbacks_;
@@ -121,6 +127,8 @@ class RigSession {
   std::unique_ptr<traverse::Rig> rig_;
   std::unique_ptr<Worker> worker_;
   std::atomic<bool> connected_{false};
+  std::string job_running_;                                                   // device thread
+  std::optional<std::chrono::steady_clock::time_point> last_motion_publish_;  // device thread
   std::shared_ptr<SweepControl> sweep_control_;  // of the sweep running, if any
   std::mutex sweep_mutex_;
 };

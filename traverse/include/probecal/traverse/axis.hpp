@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stop_token>
 #include <string>
@@ -63,13 +64,20 @@ class Axis {
   Status Configure();
   // Reference run; afterwards the axis reads home_deg at the switch.
   Status Home(std::stop_token stop = {});
-  // Moves to a stage angle within the soft limits, approaching from the configured side.
+  // Moves to a stage angle within the soft limits, approaching from the configured side. From
+  // beyond them (homed at a switch outside) it may also move towards them; where the axis stands
+  // already, nothing moves and nothing is refused.
   Status MoveTo(double deg, std::stop_token stop = {});
   Result<AxisStatus> QueryStatus();
   [[nodiscard]] bool homed() const { return homed_; }
   void MarkUnhomed() { homed_ = false; }
   // The emergency stop this axis obeys (emergency_stop.hpp); none by default.
   void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) { estop_ = std::move(estop); }
+  // Called with the axis' status at every poll of a move (not of a reference run, whose step
+  // count means nothing yet), on the thread that moves it; none by default.
+  void SetMotionObserver(std::function<void(const AxisStatus&)> observer) {
+    observer_ = std::move(observer);
+  }
 
  private:
   // Moves to `steps` and waits until the motor stands there; `what` names the move in errors.
@@ -83,6 +91,7 @@ class Axis {
   Status KillForEmergencyStop();
   [[nodiscard]] bool EmergencyStopLatched() const { return estop_ && estop_->latched(); }
   Status RefuseIfEmergencyStopped() const;
+  [[nodiscard]] AxisStatus StatusFrom(const MotorStatus& st) const;
   Error Fault(const std::string& message) const;
 
   AxisConfig config_;
@@ -90,6 +99,7 @@ class Axis {
   std::shared_ptr<Clock> clock_;
   bool homed_ = false;
   std::shared_ptr<EmergencyStop> estop_;
+  std::function<void(const AxisStatus&)> observer_;
 };
 
 }  // namespace probecal::traverse

@@ -9,6 +9,7 @@
 // Axes move one after the other (pitch, then yaw), so a fault always concerns one known move.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stop_token>
@@ -41,6 +42,8 @@ class PitchYawTraverse {
  public:
   PitchYawTraverse(std::unique_ptr<MotionController> controller, TraverseConfig config,
                    std::shared_ptr<Clock> clock);
+  PitchYawTraverse(const PitchYawTraverse&) = delete;  // the axes' observers point here
+  PitchYawTraverse& operator=(const PitchYawTraverse&) = delete;
 
   Status Connect();
   // Reference run of both axes (pitch, then yaw); clears a halt.
@@ -54,6 +57,11 @@ class PitchYawTraverse {
   // The operator's emergency stop (emergency_stop.hpp): while latched, a move in progress is
   // killed at its next poll and new moves are refused; afterwards both axes need homing.
   void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop);
+  // Called at every poll of a move (about every poll_interval_s) with both axes: the one moving
+  // as just polled, the other as last seen (a move, or QueryStatus). Nothing is called before
+  // both axes have been seen once, nor during reference runs. Runs on the moving thread.
+  using MotionObserver = std::function<void(const TraverseStatus&)>;
+  void SetMotionObserver(MotionObserver observer);
   Result<TraverseStatus> QueryStatus();
 
   [[nodiscard]] const TraverseConfig& config() const { return config_; }
@@ -64,6 +72,9 @@ class PitchYawTraverse {
   // Applies the fault rules to the outcome of an operation.
   Status Guard(Status outcome);
   Status RefuseIfHalted() const;
+  // Records an axis' status and passes both to the observer.
+  void Observe(const AxisStatus& status, bool is_pitch);
+  [[nodiscard]] TraverseStatus Compose(const AxisStatus& pitch, const AxisStatus& yaw) const;
 
   std::unique_ptr<MotionController> controller_;
   TraverseConfig config_;
@@ -72,6 +83,9 @@ class PitchYawTraverse {
   Axis yaw_;
   std::optional<Error> halt_;
   std::shared_ptr<EmergencyStop> estop_;
+  MotionObserver observer_;
+  std::optional<AxisStatus> last_pitch_;
+  std::optional<AxisStatus> last_yaw_;
 };
 
 }  // namespace probecal::traverse

@@ -1,0 +1,110 @@
+// RigSession on the simulated rig, without Qt: jobs on the device thread, and (issue #8) the
+// snapshots a move publishes while it runs, so the Rig panel shows the stage travelling.
+#include "probecal/calibration/rig_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "probecal/traverse/simulated_rig.hpp"
+
+namespace probecal::calibration {
+namespace {
+
+struct Recorder {
+  std::mutex mutex;
+  std::vector<RigSnapshot> snapshots;
+  std::vector<std::pair<std::string, Status>> jobs;
+
+  RigSessionCallbacks Callbacks() {
+    RigSessionCallbacks c;
+    c.on_status = [this](const RigSnapshot& s) {
+      std::lock_guard lock(mutex);
+      snapshots.push_back(s);
+    };
+    c.on_job_done = [this](const std::string& job, const Status& outcome) {
+      std::lock_guard lock(mutex);
+      jobs.emplace_back(job, outcome);
+    };
+    return c;
+  }
+};
+
+RigSessionOptions Simulated() {
+  RigSessionOptions o;
+  o.simulated = true;
+  o.rig = traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
+                                              traverse::ScannerKind::kDsa3217);
+  o.motion_publish_s = 0.0;  // every poll: the test needs no real-time throttle
+  return o;
+}
+
+TEST(RigSession, OptionsValidate) {
+  RigSessionOptions o = Simulated();
+  EXPECT_TRUE(o.Validate());
+  o.motion_publish_s = -1.0;
+  EXPECT_FALSE(o.Validate());
+  o.motion_publish_s = 0.05;
+  o.idle_poll_s = 0.0;
+  EXPECT_FALSE(o.Validate());
+}
+
+// Issue #8: a jog publishes the positions while the stage moves (job "jog", in_motion), the
+// jogged axis advancing towards the target; the snapshot after the job has the final position.
+TEST(RigSession, JogPublishesPositionsWhileTheStageMoves) {
+  Recorder rec;
+  auto session = RigSession::Open(Simulated(), rec.Callbacks());
+  ASSERT_TRUE(session) << session.error().ToString();
+  (*session)->Connect();
+  (*session)->Home();
+  ASSERT_TRUE((*session)->WaitIdle(std::chrono::seconds(120)));
+  double start = 0.0;
+  {
+    std::lock_guard lock(rec.mutex);
+    ASSERT_EQ(rec.jobs.size(), 2u);
+    for (const auto& [job, outcome] : rec.jobs) {
+      ASSERT_TRUE(outcome) << job;
+    }
+    ASSERT_FALSE(rec.snapshots.empty());
+    for (const auto& s : rec.snapshots) EXPECT_FALSE(s.in_motion);  // homing is not shown
+    ASSERT_TRUE(rec.snapshots.back().status.has_value());
+    start = rec.snapshots.back().status->pitch.position_deg;
+    rec.snapshots.clear();
+  }
+  (*session)->Jog(StageAxis::kPitch, 10.0);
+  ASSERT_TRUE((*session)->WaitIdle(std::chrono::seconds(120)));
+  std::lock_guard lock(rec.mutex);
+  ASSERT_EQ(rec.jobs.size(), 3u);
+  ASSERT_TRUE(rec.jobs.back().second) << rec.jobs.back().second.error().ToString();
+  std::vector<double> travel;
+  double yaw = 0.0;
+  for (const auto& s : rec.snapshots) {
+    if (!s.in_motion) continue;
+    EXPECT_EQ(s.job, "jog");
+    ASSERT_TRUE(s.status.has_value());
+    if (travel.empty()) yaw = s.status->yaw.position_deg;
+    EXPECT_DOUBLE_EQ(s.status->yaw.position_deg, yaw);  // only pitch moves
+    travel.push_back(s.status->pitch.position_deg);
+  }
+  // 10 deg at the simulated rig's speed, polled every 50 ms of rig time: many snapshots.
+  ASSERT_GT(travel.size(), 10u);
+  std::size_t between = 0;
+  for (std::size_t i = 0; i < travel.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GE(travel[i], travel[i - 1]);
+    }
+    if (travel[i] > start + 0.5 && travel[i] < start + 9.5) ++between;
+  }
+  EXPECT_GT(between, 5u);
+  // The last snapshot (after the job) is idle and stands at the target.
+  const RigSnapshot& last = rec.snapshots.back();
+  EXPECT_FALSE(last.in_motion);
+  EXPECT_TRUE(last.job.empty());
+  ASSERT_TRUE(last.status.has_value());
+  EXPECT_NEAR(last.status->pitch.position_deg, start + 10.0, 0.2);
+}
+
+}  // namespace
+}  // namespace probecal::calibration
