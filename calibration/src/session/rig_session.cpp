@@ -93,16 +93,16 @@ class RigSession::Worker {
       }
       if (!job) {  // idle: virtual time follows real time, then a status poll
         if (auto* v = dynamic_cast<VirtualClock*>(session_.clock_.get())) v->Advance(poll);
-        session_.PublishStatus("");
+        session_.PublishStatus();
         continue;
       }
       session_.job_running_ = job->name;
       session_.last_motion_publish_.reset();
-      session_.PublishStatus(job->name);
+      session_.PublishStatus();
       const Status outcome = job->run(job_stop);
       session_.job_running_.clear();
       if (session_.callbacks_.on_job_done) session_.callbacks_.on_job_done(job->name, outcome);
-      session_.PublishStatus("");
+      session_.PublishStatus();
       {
         std::lock_guard lock(mutex_);
         running_ = false;
@@ -172,8 +172,7 @@ void RigSession::Post(std::string name, std::function<Status(std::stop_token)> j
   worker_->Post({std::move(name), std::move(job)});
 }
 
-void RigSession::PublishStatus(const std::string& job) {
-  if (!callbacks_.on_status) return;
+RigSnapshot RigSession::Snapshot() const {
   RigSnapshot snap;
   snap.time_s = ToSeconds(clock_->Now());
   snap.estop_latched = estop_->latched();
@@ -182,8 +181,14 @@ void RigSession::PublishStatus(const std::string& job) {
     if (auto k = estop_->killed_at()) snap.estop_kill_s = ToSeconds(*k);
   }
   snap.connected = connected_;
-  snap.job = job;
-  if (connected_ && job.empty()) {
+  snap.job = job_running_;
+  return snap;
+}
+
+void RigSession::PublishStatus() {
+  if (!callbacks_.on_status) return;
+  RigSnapshot snap = Snapshot();
+  if (connected_ && job_running_.empty()) {  // a job's own moves report through PublishMotion
     auto st = rig_->traverse->QueryStatus();
     if (st) snap.status = *st;
   }
@@ -196,11 +201,7 @@ void RigSession::PublishMotion(const traverse::TraverseStatus& status) {
   const auto gap = std::chrono::duration<double>(options_.motion_publish_s);
   if (last_motion_publish_ && now - *last_motion_publish_ < gap) return;
   last_motion_publish_ = now;
-  RigSnapshot snap;
-  snap.time_s = ToSeconds(clock_->Now());
-  snap.estop_latched = estop_->latched();
-  snap.connected = connected_;
-  snap.job = job_running_;
+  RigSnapshot snap = Snapshot();
   snap.status = status;
   snap.in_motion = true;
   callbacks_.on_status(snap);

@@ -116,8 +116,11 @@ class RigSession {
   class Worker;
   RigSession() = default;
   void Post(std::string name, std::function<Status(std::stop_token)> job);
-  void PublishStatus(const std::string& job);                  // device thread
-  void PublishMotion(const traverse::TraverseStatus& status);  // device thread, during a move
+  // Device thread: the snapshot common to both (clock, e-stop, connection, job running); idle,
+  // PublishStatus polls the traverse; during a move PublishMotion passes the axes' last poll.
+  [[nodiscard]] RigSnapshot Snapshot() const;
+  void PublishStatus();
+  void PublishMotion(const traverse::TraverseStatus& status);
 
   RigSessionOptions options_;
   RigSessionCallbacks callbacks_;
