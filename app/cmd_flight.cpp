@@ -24,21 +24,6 @@ namespace {
 
 constexpr const char* kCommand = "flight process";
 
-nlohmann::json OffsetsJson(const flight::AlignedFlight& a) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const flight::ClockOffset& c : a.offsets) {
-    out.push_back({{"stream", c.stream},
-                   {"method", c.method},
-                   {"signals", c.signals},
-                   {"offset_s", Num(c.offset_s)},
-                   {"lag_s", Num(c.lag_s)},
-                   {"peak_correlation", Num(c.peak_correlation)},
-                   {"second_peak_correlation", Num(c.second_peak_correlation)},
-                   {"second_peak_lag_s", Num(c.second_peak_lag_s)}});
-  }
-  return out;
-}
-
 Result<nlohmann::json> TruthJson(const flight::FlightConfig& config,
                                  const flight::FlightProduct& product) {
   auto bytes = ReadFileBytes(config.truth);
@@ -55,7 +40,10 @@ Result<nlohmann::json> TruthJson(const flight::FlightConfig& config,
     offsets.push_back({{"stream", o.stream},
                        {"found_s", Num(o.found_s)},
                        {"true_s", Num(o.true_s)},
-                       {"error_s", Num(o.error_s)}});
+                       {"error_s", Num(o.error_s)},
+                       {"uncertainty_s", Num(o.uncertainty_s)},
+                       {"max_error_s", Num(o.max_error_s)},
+                       {"drift_error_ppm", Num(o.drift_error_ppm)}});
   }
   return nlohmann::json{{"samples", c->samples},       {"eastward", comp(c->east)},
                         {"northward", comp(c->north)}, {"upward", comp(c->up)},
@@ -121,8 +109,11 @@ int RunProcess(const QStringList& arguments) {
                         {"output", out_path.toStdString()},
                         {"samples", wind.size()},
                         {"output_rate_hz", config->output_rate_hz},
-                        {"offsets", OffsetsJson(product->aligned)},
+                        {"offsets", ClockOffsetsJson(product->aligned)},
                         {"utc_minus_reference_s", Num(product->aligned.utc_minus_reference_s)},
+                        {"utc_uncertainty_s", Num(product->aligned.utc_uncertainty_s)},
+                        {"utc_drift_ppm", Num(product->aligned.utc.drift_ppm)},
+                        {"warnings", product->aligned.warnings},
                         {"probe",
                          {{"samples", apply.samples},
                           {"low_denominator", apply.low_denominator},
@@ -147,9 +138,12 @@ int RunProcess(const QStringList& arguments) {
     std::printf("flight %s: %zu samples at %s Hz -> %s\n", config->flight_id.c_str(), wind.size(),
                 Fixed(config->output_rate_hz, 0).c_str(), qPrintable(out_path));
     for (const flight::ClockOffset& c : product->aligned.offsets) {
-      std::printf("  %-10s %-9s offset %+12.4f s  peak %.3f (second %.3f)  %s\n", c.stream.c_str(),
-                  c.method.c_str(), c.offset_s, c.peak_correlation, c.second_peak_correlation,
-                  c.signals.c_str());
+      std::printf("  %-10s %-9s offset %+12.4f s +- %.1f ms, drift %+.1f ppm  peak %.3f  %s\n",
+                  c.stream.c_str(), c.method.c_str(), c.offset_s, 1e3 * c.uncertainty_s,
+                  c.drift_ppm, c.peak_correlation, c.signals.c_str());
+    }
+    for (const std::string& w : product->aligned.warnings) {
+      std::printf("  warning: %s\n", w.c_str());
     }
     for (const std::string& n : product->notes) std::printf("  note: %s\n", n.c_str());
     std::printf("  %.2f s (read %.2f, align %.2f, wind %.2f, write %.2f)\n", secs(t0, t2),

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -50,10 +51,20 @@ std::string Field(double v) {
 // The Welch spectrum of the horizontal speed, log-binned (20 bins per decade).
 Result<signal::Spectrum> SpeedSpectrum(const flight::WindSeries& w, double rate,
                                        std::optional<double> orbit_hz) {
+  // The longest stretch without a missing sample (a time shift leaves the edges without probe
+  // data).
+  std::size_t best_first = 0, best_count = 0;
+  for (std::size_t i = 0; i < w.size();) {
+    while (i < w.size() && !std::isfinite(w.speed[i])) ++i;
+    const std::size_t first = i;
+    while (i < w.size() && std::isfinite(w.speed[i])) ++i;
+    if (i - first > best_count) best_first = first, best_count = i - first;
+  }
+  const std::span<const double> speed(w.speed.data() + best_first, best_count);
   signal::WelchOptions o;
   const double seconds = orbit_hz ? 8.0 / *orbit_hz : 82.0;
-  o.segment_length = std::min(w.size(), static_cast<std::size_t>(std::lround(seconds * rate)));
-  auto s = signal::WelchPsd(w.speed, rate, o);
+  o.segment_length = std::min(speed.size(), static_cast<std::size_t>(std::lround(seconds * rate)));
+  auto s = signal::WelchPsd(speed, rate, o);
   if (!s) return s;
   return signal::LogBinSpectrum(*s, 20);
 }

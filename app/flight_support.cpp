@@ -15,6 +15,42 @@ namespace probecal::app {
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
+nlohmann::json ClockOffsetsJson(const flight::AlignedFlight& a) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const flight::ClockOffset& c : a.offsets) {
+    nlohmann::json o = {{"stream", c.stream},
+                        {"method", c.method},
+                        {"signals", c.signals},
+                        {"offset_s", Num(c.offset_s)},
+                        {"offset_uncertainty_s", Num(c.uncertainty_s)},
+                        {"drift_ppm", Num(c.drift_ppm)},
+                        {"drift_uncertainty_ppm", Num(c.drift_uncertainty_ppm)},
+                        {"centre_s", Num(c.centre_s)},
+                        {"lag_s", Num(c.lag_s)},
+                        {"peak_correlation", Num(c.peak_correlation)},
+                        {"second_peak_correlation", Num(c.second_peak_correlation)},
+                        {"second_peak_lag_s", Num(c.second_peak_lag_s)}};
+    nlohmann::json estimates = nlohmann::json::array();
+    for (const flight::OffsetEstimate& e : c.estimates) {
+      estimates.push_back({{"source", e.source},
+                           {"offset_s", Num(e.offset_s)},
+                           {"uncertainty_s", Num(e.uncertainty_s)},
+                           {"drift_ppm", Num(e.drift_ppm)},
+                           {"drift_uncertainty_ppm", Num(e.drift_uncertainty_ppm)},
+                           {"used", e.used}});
+    }
+    o["estimates"] = estimates;
+    if (std::isfinite(c.reference_time_constant_s)) {
+      o["reference"] = {
+          {"time_constant_s", Num(c.reference_time_constant_s)},
+          {"time_constant_uncertainty_s", Num(c.reference_time_constant_uncertainty_s)},
+          {"average_s", Num(c.reference_average_s)}};
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
 Result<ResolvedCalibration> ResolveCalibration(const flight::FlightConfig& config,
                                                const QCommandLineParser& parser) {
   const QString db = parser.value(QStringLiteral("db"));

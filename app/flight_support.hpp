@@ -22,6 +22,10 @@ namespace probecal::app {
 // NaN and infinities become null.
 nlohmann::json Num(double v);
 
+// The clock offsets of an aligned flight (stream, method, signals, offset, drift, uncertainties,
+// the reference's modelled response) and its warnings, for --json.
+nlohmann::json ClockOffsetsJson(const flight::AlignedFlight& aligned);
+
 using calibration::ResolvedCalibration;
 
 Result<ResolvedCalibration> ResolveCalibration(const flight::FlightConfig& config,

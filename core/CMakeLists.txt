@@ -22,6 +22,7 @@ add_library(probecal_core
   src/step_response_guess.cpp
   src/step_response_model.cpp
   src/surface_fit.cpp
+  src/text_format.cpp
   src/units.cpp
   src/validation.cpp
 )

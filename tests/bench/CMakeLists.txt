@@ -60,3 +60,8 @@ probecal_target_defaults(probecal_ulog_bench)
 add_executable(probecal_live_plot_bench live_plot_bench.cpp)
 target_link_libraries(probecal_live_plot_bench PRIVATE probecal::ui Qt6::Widgets)
 probecal_target_defaults(probecal_live_plot_bench)
+
+# The flight chain over many seeds (issue 24): a study command, docs/flight-chain-study.md.
+add_executable(probecal_flight_chain_study flight_chain_study.cpp)
+target_link_libraries(probecal_flight_chain_study PRIVATE probecal_flight_study)
+probecal_target_defaults(probecal_flight_chain_study)

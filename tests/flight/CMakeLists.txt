@@ -19,3 +19,10 @@ probecal_add_gtest(probecal_profile_tests
   SOURCES
     profile_test.cpp
   LIBS probecal::calibration probecal::core)
+
+# Issue 24: scenario presets with the effects of real logs and one case of the flight chain,
+# shared by the ctest suites (a few seeds) and the study command (tests/bench, many seeds).
+add_library(probecal_flight_study STATIC flight_study.cpp)
+target_include_directories(probecal_flight_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(probecal_flight_study PUBLIC probecal::calibration probecal::core)
+probecal_target_defaults(probecal_flight_study)

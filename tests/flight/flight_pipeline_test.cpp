@@ -1,8 +1,8 @@
 // Issue 5 acceptance on synthetic flights: files in the real formats -> FLIGHT.json -> aligned
 // streams -> wind, judged against the simulation's truth. Without injected biases the wind is
-// within 0.05 m/s RMSE of the truth and the clock offsets of sensors without their own lag are
-// within 2 ms; a lagged autopilot airspeed moves the probe's offset by its lag, and the report
-// says which signals the offset came from.
+// within 0.05 m/s RMSE of the truth and the clock offsets within 2 ms (the INS; the probe within
+// issue 24's 5 ms where only the autopilot airspeed ties it); a lagged autopilot airspeed is
+// modelled (issue 24), and the report says which signals the offset came from.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -110,22 +110,36 @@ TEST(FlightPipeline, TurbulentSteppedOrbitsStayWithinFiveCentimetres) {
   const auto* probe = Offset(p.truth, "probe_daq");
   const auto* ins = Offset(p.truth, "ins");
   ASSERT_TRUE(probe && ins);
-  EXPECT_LT(std::abs(probe->error_s), 0.002);
+  // In turbulence only the autopilot airspeed ties the probe (ArduPilot's read-period means, a
+  // pitot 0.35 m behind the tip): issue 24's 5 ms over the whole flight, within 3 sigma.
+  EXPECT_LT(std::abs(probe->max_error_s), 0.005);
+  EXPECT_LE(std::abs(probe->error_s), 3.0 * probe->uncertainty_s);
   EXPECT_LT(std::abs(ins->error_s), 0.002);
-  // The INS is tied by its GPS time; the climbs let the correlation check it.
+  // The INS is tied by its GPS time; its velocities against the GPS's check it.
   EXPECT_EQ(p.product.aligned.offsets[0].method, "utc");
-  EXPECT_GT(p.product.aligned.offsets[0].peak_correlation, 0.5);
-  EXPECT_LT(std::abs(p.product.aligned.offsets[0].lag_s), 0.1);
+  EXPECT_NE(p.product.aligned.offsets[0].signals.find("check"), std::string::npos);
+  EXPECT_LT(std::abs(p.product.aligned.offsets[0].lag_s), 0.005);
 }
 
-TEST(FlightPipeline, LaggedAutopilotAirspeedMovesTheProbeOffsetByItsLagAndSaysSo) {
+TEST(FlightPipeline, Issue24LaggedAutopilotAirspeedIsModelledNotAbsorbed) {
+  // Issue 24: an autopilot airspeed lagged by a first-order 0.3 s (read-period means of
+  // ArduPilot 4.x on top) used to move the probe's offset by ~0.3 s. The lag is estimated with
+  // the offset, reported and warned about, and the probe's clock holds.
   sim::FlightSimulationOptions o = Orbit(200.0, 7);
   o.sensors.autopilot.airspeed_lag_s = 0.3;
   const Processed p = SimulateAndProcess(o, "lagged");
   const auto* probe = Offset(p.truth, "probe_daq");
   ASSERT_TRUE(probe);
-  EXPECT_NEAR(probe->error_s, 0.3, 0.03);  // the peak follows the lagged stream
-  EXPECT_NE(p.product.aligned.offsets[1].signals.find("autopilot airspeed"), std::string::npos);
+  EXPECT_LT(std::abs(probe->max_error_s), 0.005) << probe->error_s;
+  EXPECT_LE(std::abs(probe->error_s), 3.0 * probe->uncertainty_s + 1e-4);
+  const flight::ClockOffset& c = p.product.aligned.offsets[1];
+  EXPECT_NEAR(c.reference_time_constant_s, 0.3, 0.15);
+  EXPECT_NE(c.signals.find("autopilot airspeed"), std::string::npos);
+  bool warned = false;
+  for (const std::string& w : p.product.aligned.warnings) {
+    warned = warned || w.find("lags the probe") != std::string::npos;
+  }
+  EXPECT_TRUE(warned);
 }
 
 TEST(FlightPipeline, AlignmentRefusesALaminarOrbitWithoutAirspeedChanges) {

@@ -121,11 +121,76 @@ Status ReadVector3(const Reader& rd, const json& doc, const char* key, std::arra
   return {};
 }
 
+Status ReadReferenceModel(const Reader& rd, const json& s, const std::string& path,
+                          ReferenceModel& out) {
+  if (!s.contains("reference")) return {};
+  const std::string p = path + ".reference";
+  const json& r = s["reference"];
+  if (!r.is_object()) return rd.Fail(p, "expected an object");
+  PROBECAL_TRY(rd.OnlyKnown(
+      r, p, {"average", "time_constant_s", "max_time_constant_s", "pitot_behind_probe_m"}));
+  PROBECAL_TRY(rd.Read(r, p, "pitot_behind_probe_m", out.pitot_behind_probe_m));
+  if (!(std::abs(out.pitot_behind_probe_m) <= 5.0)) {
+    return rd.Fail(p + ".pitot_behind_probe_m", "metres within +-5");
+  }
+  if (r.contains("average")) {
+    const json& v = r["average"];
+    if (v.is_number()) {
+      auto n = rd.Number(r, p, "average");
+      if (!n) return std::unexpected(n.error());
+      if (!(*n > 0.0 && *n <= 10.0)) return rd.Fail(p + ".average", "seconds in (0, 10]");
+      out.average = ReferenceModel::Average::kFixed;
+      out.average_s = *n;
+    } else {
+      const std::string text = v.is_string() ? v.get<std::string>() : std::string();
+      if (text == "auto") {
+        out.average = ReferenceModel::Average::kAuto;
+      } else if (text == "none") {
+        out.average = ReferenceModel::Average::kNone;
+      } else if (text == "since-previous-record") {
+        out.average = ReferenceModel::Average::kSincePreviousRecord;
+      } else {
+        return rd.Fail(p + ".average",
+                       "expected \"auto\", \"none\", \"since-previous-record\" or seconds");
+      }
+    }
+  }
+  if (r.contains("time_constant_s")) {
+    const json& v = r["time_constant_s"];
+    if (v.is_string() && v.get<std::string>() == "estimate") {
+      out.time_constant_s.reset();
+    } else {
+      auto n = rd.Number(r, p, "time_constant_s");
+      if (!n) return rd.Fail(p + ".time_constant_s", "expected seconds or \"estimate\"");
+      if (!(*n >= 0.0 && *n <= 10.0)) return rd.Fail(p + ".time_constant_s", "seconds in [0, 10]");
+      out.time_constant_s = *n;
+    }
+  }
+  PROBECAL_TRY(rd.Read(r, p, "max_time_constant_s", out.max_time_constant_s));
+  if (!(out.max_time_constant_s >= 0.0 && out.max_time_constant_s <= 10.0)) {
+    return rd.Fail(p + ".max_time_constant_s", "seconds in [0, 10]");
+  }
+  return {};
+}
+
 Status ReadStreamAlignment(const Reader& rd, const json& a, const char* key, StreamAlignment& out) {
   if (!a.contains(key)) return {};
   const std::string path = std::string("alignment.") + key;
   const json& s = a[key];
-  PROBECAL_TRY(rd.OnlyKnown(s, path, {"method", "offset_s", "guess_s"}));
+  if (std::string_view(key) == "probe_daq") {
+    PROBECAL_TRY(rd.OnlyKnown(
+        s, path, {"method", "offset_s", "drift_ppm", "guess_s", "reference", "wind_triangle"}));
+    PROBECAL_TRY(ReadReferenceModel(rd, s, path, out.reference));
+    PROBECAL_TRY(rd.Read(s, path, "wind_triangle", out.wind_triangle));
+  } else {
+    PROBECAL_TRY(rd.OnlyKnown(s, path, {"method", "offset_s", "drift_ppm", "guess_s"}));
+  }
+  if (s.contains("drift_ppm")) {
+    auto d = rd.Number(s, path, "drift_ppm");
+    if (!d) return std::unexpected(d.error());
+    if (!(std::abs(*d) <= 1e4)) return rd.Fail(path + ".drift_ppm", "within +-10000 ppm");
+    out.drift_ppm = *d;
+  }
   const std::string method = rd.OptionalString(s, "method");
   if (method.empty() || method == "auto") {
     out.method = StreamAlignment::Method::kAuto;
@@ -154,8 +219,17 @@ Status ReadAlignment(const Reader& rd, const json& doc, AlignmentOptions& out) {
   const json& a = doc["alignment"];
   PROBECAL_TRY(
       rd.OnlyKnown(a, "alignment",
-                   {"max_lag_s", "min_correlation", "max_ambiguity", "probe_daq", "ins", "ptu"}));
+                   {"max_lag_s", "min_correlation", "max_ambiguity", "gps_record_latency_s",
+                    "clock_drift_prior_ppm", "probe_daq", "ins", "ptu"}));
+  PROBECAL_TRY(rd.Read(a, "alignment", "clock_drift_prior_ppm", out.clock_drift_prior_ppm));
+  if (!(out.clock_drift_prior_ppm >= 0.0 && out.clock_drift_prior_ppm <= 1e4)) {
+    return rd.Fail("alignment.clock_drift_prior_ppm", "ppm in [0, 10000]");
+  }
   PROBECAL_TRY(rd.Read(a, "alignment", "max_lag_s", out.max_lag_s));
+  PROBECAL_TRY(rd.Read(a, "alignment", "gps_record_latency_s", out.gps_record_latency_s));
+  if (!(out.gps_record_latency_s >= 0.0 && out.gps_record_latency_s <= 2.0)) {
+    return rd.Fail("alignment.gps_record_latency_s", "seconds in [0, 2]");
+  }
   PROBECAL_TRY(rd.Read(a, "alignment", "min_correlation", out.min_correlation));
   PROBECAL_TRY(rd.Read(a, "alignment", "max_ambiguity", out.max_ambiguity));
   PROBECAL_TRY(ReadStreamAlignment(rd, a, "probe_daq", out.probe_daq));

@@ -12,9 +12,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<double> Shifted(std::span<const double> t, double minus) {
+// The stream times of the reference times t.
+std::vector<double> StreamTimes(std::span<const double> t, const ClockOffset& clock,
+                                double plus = 0.0) {
+  const LinearClock line = clock.Clock();
   std::vector<double> out(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) out[i] = t[i] - minus;
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = line.Inverse(t[i]) + plus;
   return out;
 }
 
@@ -31,19 +34,6 @@ Status Into(std::span<const double> t, std::span<const double> x, std::span<cons
 
 double GpsToUnix(double gps_s) {
   return gps_s + dataflash::kGpsEpochUnixS - dataflash::GpsLeapSecondsAtGps(gps_s);
-}
-
-std::optional<double> UtcMinusBoot(const AutopilotSeries& ap) {
-  std::vector<double> d;
-  const AutopilotGps& g = ap.gps;
-  for (std::size_t i = 0; i < g.time_s.size() && i < g.utc_s.size(); ++i) {
-    const bool fix = i >= g.status.size() || g.status[i] >= 3;
-    if (fix && std::isfinite(g.utc_s[i])) d.push_back(g.utc_s[i] - g.time_s[i]);
-  }
-  if (d.empty()) return ap.utc_minus_boot_s;
-  auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
-  std::nth_element(d.begin(), mid, d.end());
-  return *mid;
 }
 
 Result<std::vector<double>> ProbeAirspeed(const AlignedFlight& a, std::span<const double> grid,
@@ -63,8 +53,8 @@ Result<std::vector<double>> ProbeAirspeed(const AlignedFlight& a, std::span<cons
   return std::move(flow->speed);
 }
 
-Status ResampleIns(const InsSeries& ins, double offset_s, AlignedFlight& a) {
-  const std::vector<double> t = Shifted(a.time_s, offset_s);
+Status ResampleIns(const InsSeries& ins, const ClockOffset& clock, AlignedFlight& a) {
+  const std::vector<double> t = StreamTimes(a.time_s, clock);
   constexpr double kGap = 0.5;
   const std::pair<const std::vector<double>*, std::vector<double>*> channels[] = {
       {&ins.pitch_deg, &a.pitch_deg},
@@ -94,21 +84,21 @@ Status ResampleIns(const InsSeries& ins, double offset_s, AlignedFlight& a) {
   return {};
 }
 
-Status ResamplePtu(const PtuSeries& ptu, double offset_s, AlignedFlight& a) {
-  const std::vector<double> t = Shifted(a.time_s, offset_s);
+Status ResamplePtu(const PtuSeries& ptu, const ClockOffset& clock, AlignedFlight& a) {
+  const std::vector<double> t = StreamTimes(a.time_s, clock);
   constexpr double kGap = 5.0;  // the sonde logs once a second
   if (auto ok = Into(ptu.time_unix_s, ptu.pressure_pa, t, kGap, a.pressure_pa); !ok) return ok;
   if (auto ok = Into(ptu.time_unix_s, ptu.temperature_k, t, kGap, a.temperature_k); !ok) return ok;
   return Into(ptu.time_unix_s, ptu.relative_humidity_pct, t, kGap, a.relative_humidity_pct);
 }
 
-Status ProbePressuresAt(const AlignedFlight& a, double offset_s, double delta_t_s,
+Status ProbePressuresAt(const AlignedFlight& a, const ClockOffset& clock, double delta_t_s,
                         std::array<std::vector<double>, 6>& holes) {
   const std::size_t m = a.centre.size();
   std::vector<double> grid(m);
   const double dt = 0.5 / a.output_rate_hz;
   for (std::size_t i = 0; i < m; ++i) grid[i] = a.probe_t0_s + static_cast<double>(i) * dt;
-  const std::vector<double> t = Shifted(a.time_s, offset_s - delta_t_s);
+  const std::vector<double> t = StreamTimes(a.time_s, clock, delta_t_s);
   const std::vector<double>* in[] = {&a.centre, &a.right, &a.left, &a.down, &a.up, &a.reference_pa};
   for (int h = 0; h < 6; ++h) {
     if (h == 5 && a.reference_pa.size() != m) {

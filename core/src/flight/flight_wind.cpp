@@ -13,13 +13,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double OffsetOf(const AlignedFlight& a, const char* stream) {
-  for (const ClockOffset& c : a.offsets) {
-    if (c.stream == stream) return c.offset_s;
-  }
-  return 0.0;
-}
-
 }  // namespace
 
 Status ComputeProbeFlow(const AlignedFlight& a, const ProbeCalibration& calibration,
@@ -29,7 +22,11 @@ Status ComputeProbeFlow(const AlignedFlight& a, const ProbeCalibration& calibrat
   }
   const std::size_t n = a.size();
   std::array<std::vector<double>, 6> holes;
-  if (auto ok = ProbePressuresAt(a, OffsetOf(a, "probe_daq"), delta_t_s, holes); !ok) return ok;
+  const ClockOffset* probe = FindOffset(a, "probe_daq");
+  const ClockOffset none = ClockOffset::Fixed("probe_daq", 0.0);
+  if (auto ok = ProbePressuresAt(a, probe != nullptr ? *probe : none, delta_t_s, holes); !ok) {
+    return ok;
+  }
   PressureSeries p;
   p.centre = holes[0];
   p.right = holes[1];
@@ -95,7 +92,7 @@ Result<WindComputation> ComputeFlightWind(const FlightConfig& config, const Alig
 
   WindSeries& ws = out.wind;
   ws.time_unix_s.resize(n);
-  for (std::size_t i = 0; i < n; ++i) ws.time_unix_s[i] = a.time_s[i] + a.utc_minus_reference_s;
+  for (std::size_t i = 0; i < n; ++i) ws.time_unix_s[i] = a.utc.Forward(a.time_s[i]);
   ws.lat_deg = a.lat_deg;
   ws.lon_deg = a.lon_deg;
   ws.altitude_m = a.alt_m;

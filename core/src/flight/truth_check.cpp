@@ -63,18 +63,33 @@ Result<TruthComparison> CompareWithTruth(const WindSeries& wind, const AlignedFl
   c.north = an.Result();
   c.up = au.Result();
   c.speed = as.Result();
-  // Offsets: stream + offset = reference, and each clock reads true + its offset, so the true
-  // offset is (reference clock offset) - (stream clock offset).
+  // Offsets: reference = stream + offset(stream), and each clock reads r0 + (1 + d) (t - t0),
+  // so at the true time t of a stream reading s, the true offset is R_ref(t) - s.
   const sim::ClockTruth* reference = FindClock(truth, "autopilot");
   for (const ClockOffset& found : aligned.offsets) {
-    const char* sensor = found.stream == "ptu" ? "ptu" : found.stream.c_str();
-    const sim::ClockTruth* clock = FindClock(truth, sensor);
+    const sim::ClockTruth* clock = FindClock(truth, found.stream);
     if (!reference || !clock || !std::isfinite(found.offset_s)) continue;
+    const auto true_offset = [&](double s) {
+      const double since = (s - clock->reading_at_start_s) / (1.0 + 1e-6 * clock->drift_ppm);
+      return reference->reading_at_start_s + (1.0 + 1e-6 * reference->drift_ppm) * since - s;
+    };
     OffsetError oe;
     oe.stream = found.stream;
     oe.found_s = found.offset_s;
-    oe.true_s = reference->offset_s - clock->offset_s;
+    oe.true_s = true_offset(found.centre_s);
     oe.error_s = oe.found_s - oe.true_s;
+    oe.uncertainty_s = found.uncertainty_s;
+    const double scale_true =
+        (1.0 + 1e-6 * reference->drift_ppm) / (1.0 + 1e-6 * clock->drift_ppm) - 1.0;
+    oe.drift_error_ppm = found.drift_ppm - 1e6 * scale_true;
+    double worst = 0.0;
+    if (!aligned.time_s.empty()) {
+      for (double r : {aligned.time_s.front(), aligned.time_s.back()}) {
+        const double s = found.ToStream(r);
+        worst = std::max(worst, std::abs(found.ToReference(s) - s - true_offset(s)));
+      }
+    }
+    oe.max_error_s = std::max(worst, std::abs(oe.error_s));
     c.offsets.push_back(oe);
   }
   return c;

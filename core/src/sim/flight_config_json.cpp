@@ -28,6 +28,10 @@ nlohmann::json FlightConfigJson(const SyntheticFlight& flight, const SyntheticFl
         {"pitch", o.aircraft.probe_pitch_deg},
         {"yaw", o.aircraft.probe_yaw_deg}}},
       {"output_rate_hz", o.sensors.ins.rate_hz},
+      // The geometry a user knows: where the autopilot's pitot sits behind the probe tip.
+      {"alignment",
+       {{"probe_daq",
+         {{"reference", {{"pitot_behind_probe_m", o.sensors.autopilot.pitot_behind_probe_m}}}}}}},
       {"truth", names.truth},
   };
 }

@@ -186,8 +186,19 @@ Status AutopilotOptions::Validate() const {
   PROBECAL_SIM_CHECK(InRange("sensors.autopilot.attitude_rate_hz", attitude_rate_hz, 1, 400));
   PROBECAL_SIM_CHECK(InRange("sensors.autopilot.gps_rate_hz", gps_rate_hz, 1, 20));
   PROBECAL_SIM_CHECK(InRange("sensors.autopilot.airspeed_rate_hz", airspeed_rate_hz, 1, 100));
+  PROBECAL_SIM_CHECK(InRange("sensors.autopilot.airspeed_sensor_rate_hz", airspeed_sensor_rate_hz,
+                             airspeed_rate_hz, 2000));
+  PROBECAL_SIM_CHECK(
+      InRange("sensors.autopilot.airspeed_read_rate_error", airspeed_read_rate_error, 0.0, 0.1));
+  PROBECAL_SIM_CHECK(
+      InRange("sensors.autopilot.airspeed_read_jitter_s", airspeed_read_jitter_s, 0.0, 0.01));
+  PROBECAL_SIM_CHECK(InRange("sensors.autopilot.gps_latency_min_s", gps_latency_min_s, 0.0, 1.0));
+  PROBECAL_SIM_CHECK(
+      InRange("sensors.autopilot.gps_latency_max_s", gps_latency_max_s, gps_latency_min_s, 1.0));
   PROBECAL_SIM_CHECK(InRange("sensors.autopilot.baro_rate_hz", baro_rate_hz, 1, 100));
   PROBECAL_SIM_CHECK(InRange("sensors.autopilot.airspeed_lag_s", airspeed_lag_s, 0.0, 10.0));
+  PROBECAL_SIM_CHECK(
+      InRange("sensors.autopilot.pitot_behind_probe_m", pitot_behind_probe_m, -5.0, 5.0));
   PROBECAL_SIM_CHECK(NonNegative("sensors.autopilot.attitude_noise_deg", attitude_noise_deg));
   PROBECAL_SIM_CHECK(
       NonNegative("sensors.autopilot.gps_velocity_noise_mps", gps_velocity_noise_mps));
@@ -260,6 +271,10 @@ Status FlightSimulationOptions::Validate() const {
                "must stay below 0.4 rate");
   }
   return {};
+}
+
+std::string_view ToString(AirspeedModel m) {
+  return m == AirspeedModel::kReadPeriodMean ? "read-period-mean" : "instantaneous";
 }
 
 double TrajectoryOptions::AirspeedAt(double t) const {

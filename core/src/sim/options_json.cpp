@@ -251,20 +251,35 @@ Status ReadSensors(const Reader& r, const json& o, SensorOptions& s) {
                             {"heading_noise_deg", &i.heading_noise_deg},
                             {"rate_noise_rad_s", &i.rate_noise_rad_s},
                             {"position_noise_m", &i.position_noise_m}},
-                           i.clock, {}, none));
+                           i.clock, {"gps_time"},
+                           [&](const json& obj, const std::string& sp) -> Status {
+                             return r.Read(obj, sp, "gps_time", i.gps_time);
+                           }));
   AutopilotOptions& a = s.autopilot;
-  PROBECAL_TRY(read_sensor("autopilot",
-                           {{"attitude_rate_hz", &a.attitude_rate_hz},
-                            {"gps_rate_hz", &a.gps_rate_hz},
-                            {"airspeed_rate_hz", &a.airspeed_rate_hz},
-                            {"baro_rate_hz", &a.baro_rate_hz},
-                            {"airspeed_lag_s", &a.airspeed_lag_s},
-                            {"attitude_noise_deg", &a.attitude_noise_deg},
-                            {"gps_velocity_noise_mps", &a.gps_velocity_noise_mps},
-                            {"gps_position_noise_m", &a.gps_position_noise_m},
-                            {"airspeed_noise_mps", &a.airspeed_noise_mps},
-                            {"baro_noise_pa", &a.baro_noise_pa}},
-                           a.clock, {}, none));
+  PROBECAL_TRY(read_sensor(
+      "autopilot",
+      {{"attitude_rate_hz", &a.attitude_rate_hz},
+       {"gps_rate_hz", &a.gps_rate_hz},
+       {"gps_latency_min_s", &a.gps_latency_min_s},
+       {"gps_latency_max_s", &a.gps_latency_max_s},
+       {"airspeed_rate_hz", &a.airspeed_rate_hz},
+       {"airspeed_sensor_rate_hz", &a.airspeed_sensor_rate_hz},
+       {"airspeed_read_rate_error", &a.airspeed_read_rate_error},
+       {"airspeed_read_jitter_s", &a.airspeed_read_jitter_s},
+       {"baro_rate_hz", &a.baro_rate_hz},
+       {"airspeed_lag_s", &a.airspeed_lag_s},
+       {"pitot_behind_probe_m", &a.pitot_behind_probe_m},
+       {"attitude_noise_deg", &a.attitude_noise_deg},
+       {"gps_velocity_noise_mps", &a.gps_velocity_noise_mps},
+       {"gps_position_noise_m", &a.gps_position_noise_m},
+       {"airspeed_noise_mps", &a.airspeed_noise_mps},
+       {"baro_noise_pa", &a.baro_noise_pa}},
+      a.clock, {"airspeed_model"}, [&](const json& obj, const std::string& sp) -> Status {
+        return Enum<AirspeedModel>(r, obj, sp + ".", "airspeed_model",
+                                   {{"read-period-mean", AirspeedModel::kReadPeriodMean},
+                                    {"instantaneous", AirspeedModel::kInstantaneous}},
+                                   a.airspeed_model);
+      }));
   PtuOptions& t = s.ptu;
   PROBECAL_TRY(read_sensor("ptu",
                            {{"rate_hz", &t.rate_hz},

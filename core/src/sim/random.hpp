@@ -55,6 +55,7 @@ enum Stream : std::uint64_t {
   kAutopilotStream,
   kPtuStream,
   kSonicStream,
+  kGpsLatencyStream,
 };
 
 }  // namespace probecal::sim::detail

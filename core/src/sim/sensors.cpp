@@ -94,7 +94,7 @@ void SampleIns(const FlightSimulationOptions& o, const GridState& g, flight::Ins
     const std::size_t j = k + g.pad;
     const double t = static_cast<double>(k) * g.step_s;
     out.time_s.push_back(s.clock.offset_s + static_cast<double>(k) / s.rate_hz);
-    out.gps_time_s.push_back(o.start_unix_s + t + GpsMinusUnix(o.start_unix_s + t));
+    if (s.gps_time) out.gps_time_s.push_back(o.start_unix_s + t + GpsMinusUnix(o.start_unix_s + t));
     const double yaw = units::RadToDeg(g.yaw_unwrapped[j]) - b.dgamma_deg;
     out.yaw_deg.push_back(Wrap180(yaw + rng.Gauss(noisy ? s.heading_noise_deg : 0.0)));
     out.pitch_deg.push_back(units::RadToDeg(g.pitch[j]) - b.dtheta_deg +
@@ -119,27 +119,25 @@ void SampleIns(const FlightSimulationOptions& o, const GridState& g, flight::Ins
   }
 }
 
-void SampleAutopilot(const FlightSimulationOptions& o, const GridState& g,
-                     flight::AutopilotSeries& out) {
+// GPS fixes at whole multiples of 1/rate of UTC; each record stamped on the boot clock a random
+// latency after its fix, with the fix's own UTC (GMS/GWk).
+void SampleGps(const FlightSimulationOptions& o, const GridState& g, flight::AutopilotGps& gps) {
   const AutopilotOptions& a = o.sensors.autopilot;
   const bool noisy = o.sensors.noise;
-  Rng rng(o.seed, kAutopilotStream);
+  Rng rng(o.seed, kAutopilotStream + 100);  // the position and velocity noise
+  Rng latency(o.seed, kGpsLatencyStream);
   double per_lat = 0.0, per_lon = 0.0;
   MetresPerDegree(o.trajectory, per_lat, per_lon);
-  const double boot = a.clock.offset_s;
-  const double att_noise = noisy ? a.attitude_noise_deg : 0.0;
-  ForEachSample(a.clock, 0.0, a.attitude_rate_hz, o.duration_s, [&](double since, double t) {
-    out.attitude.time_s.push_back(boot + since);
-    out.attitude.roll_deg.push_back(units::RadToDeg(g.At(g.roll, t)) + rng.Gauss(att_noise));
-    out.attitude.pitch_deg.push_back(units::RadToDeg(g.At(g.pitch, t)) + rng.Gauss(att_noise));
-    out.attitude.yaw_deg.push_back(
-        Wrap360(units::RadToDeg(g.At(g.yaw_unwrapped, t)) + rng.Gauss(att_noise)));
-  });
   const double pos_noise = noisy ? a.gps_position_noise_m : 0.0;
   const double vel_noise = noisy ? a.gps_velocity_noise_mps : 0.0;
-  ForEachSample(a.clock, 0.0, a.gps_rate_hz, o.duration_s, [&](double since, double t) {
-    flight::AutopilotGps& gps = out.gps;
-    gps.time_s.push_back(boot + since);
+  const double scale = 1.0 + a.clock.drift_ppm * 1e-6;
+  const double first = std::ceil(o.start_unix_s * a.gps_rate_hz - 1e-9) / a.gps_rate_hz;
+  for (std::size_t m = 0;; ++m) {
+    const double t = first - o.start_unix_s + static_cast<double>(m) / a.gps_rate_hz;
+    if (t > o.duration_s + 1e-9) break;
+    const double late =
+        a.gps_latency_min_s + (a.gps_latency_max_s - a.gps_latency_min_s) * latency.Uniform();
+    gps.time_s.push_back(a.clock.offset_s + (t + late) * scale);
     const GeoPoint geo = ToGeodetic(o.trajectory, g.At(g.north, t), g.At(g.east, t));
     gps.lat_deg.push_back(geo.lat_deg + rng.Gauss(pos_noise) / per_lat);
     gps.lon_deg.push_back(geo.lon_deg + rng.Gauss(pos_noise) / per_lon);
@@ -150,18 +148,74 @@ void SampleAutopilot(const FlightSimulationOptions& o, const GridState& g,
     gps.vd.push_back(g.At(g.vd, t) + rng.Gauss(vel_noise));
     gps.utc_s.push_back(o.start_unix_s + t);
     gps.status.push_back(3);
-  });
-  if (!out.gps.time_s.empty()) out.utc_minus_boot_s = out.gps.utc_s[0] - out.gps.time_s[0];
-  const double as_noise = noisy ? a.airspeed_noise_mps : 0.0;
-  ForEachSample(a.clock, 0.0, a.airspeed_rate_hz, o.duration_s, [&](double since, double t) {
-    const double speed = g.At(g.airspeed_lagged, t);
+  }
+}
+
+// ARSP: reads in the main loop (interval off by the flight's rate error, jittered), each holding
+// the mean of the sensor's conversions since the previous read (AirspeedModel), the (lagged)
+// dynamic pressure as an airspeed through the airspeed-to-pressure ratio at the read; the noise
+// the same as a pressure.
+void SampleAirspeed(const FlightSimulationOptions& o, const GridState& g,
+                    flight::AutopilotAirspeed& out) {
+  const AutopilotOptions& a = o.sensors.autopilot;
+  Rng rng(o.seed, kAutopilotStream + 200);
+  Rng timing(o.seed, kAutopilotStream + 300);
+  const double as_noise = o.sensors.noise ? a.airspeed_noise_mps : 0.0;
+  const double scale = 1.0 + a.clock.drift_ppm * 1e-6;  // boot seconds per true second
+  const double interval =
+      (1.0 + a.airspeed_read_rate_error * (2.0 * timing.Uniform() - 1.0)) / a.airspeed_rate_hz;
+  const double conversion = 1.0 / a.airspeed_sensor_rate_hz;
+  const double phase = conversion * timing.Uniform();
+  double previous = -interval;  // boot seconds since the start
+  for (std::size_t m = 0;; ++m) {
+    const double read = static_cast<double>(m) * interval +
+                        a.airspeed_read_jitter_s * (2.0 * timing.Uniform() - 1.0);
+    const double t = read / scale;
+    if (t > o.duration_s + 1e-9) break;
+    // The pitot meets the air the tip met this long before.
+    const double behind = a.pitot_behind_probe_m / std::max(1.0, g.At(g.airspeed, t));
+    const auto q_at = [&](double when) { return g.At(g.dynamic_pressure_lagged, when - behind); };
+    double q = q_at(t);
+    if (a.airspeed_model == AirspeedModel::kReadPeriodMean) {
+      // The conversions k at phase + k conversion in (previous, read].
+      double sum = 0.0;
+      int count = 0;
+      const double first = std::floor((previous - phase) / conversion) + 1.0;
+      for (double k = first; phase + k * conversion <= read + 1e-12; k += 1.0) {
+        sum += q_at((phase + k * conversion) / scale);
+        ++count;
+      }
+      if (count > 0) q = sum / count;
+    }
+    previous = read;
+    const double q_now = q_at(t);
+    const double v_now = g.At(g.airspeed_lagged, t - behind);
+    const double speed = q_now > 0.0 ? v_now * std::sqrt(std::max(0.0, q) / q_now) : 0.0;
     const double e = rng.Gauss(as_noise);
-    out.airspeed.time_s.push_back(boot + since);
-    out.airspeed.airspeed_mps.push_back(speed + e);
+    out.time_s.push_back(a.clock.offset_s + read);
+    out.airspeed_mps.push_back(speed + e);
     // The same noise as a pressure: dq = rho V dV.
-    out.airspeed.diff_pressure_pa.push_back(g.At(g.dynamic_pressure_lagged, t) +
-                                            g.At(g.cg_density, t) * speed * e);
+    out.diff_pressure_pa.push_back(q + g.At(g.cg_density, t) * speed * e);
+  }
+}
+
+void SampleAutopilot(const FlightSimulationOptions& o, const GridState& g,
+                     flight::AutopilotSeries& out) {
+  const AutopilotOptions& a = o.sensors.autopilot;
+  const bool noisy = o.sensors.noise;
+  Rng rng(o.seed, kAutopilotStream);
+  const double boot = a.clock.offset_s;
+  const double att_noise = noisy ? a.attitude_noise_deg : 0.0;
+  ForEachSample(a.clock, 0.0, a.attitude_rate_hz, o.duration_s, [&](double since, double t) {
+    out.attitude.time_s.push_back(boot + since);
+    out.attitude.roll_deg.push_back(units::RadToDeg(g.At(g.roll, t)) + rng.Gauss(att_noise));
+    out.attitude.pitch_deg.push_back(units::RadToDeg(g.At(g.pitch, t)) + rng.Gauss(att_noise));
+    out.attitude.yaw_deg.push_back(
+        Wrap360(units::RadToDeg(g.At(g.yaw_unwrapped, t)) + rng.Gauss(att_noise)));
   });
+  SampleGps(o, g, out.gps);
+  if (!out.gps.time_s.empty()) out.utc_minus_boot_s = out.gps.utc_s[0] - out.gps.time_s[0];
+  SampleAirspeed(o, g, out.airspeed);
   const double baro_noise = noisy ? a.baro_noise_pa : 0.0;
   ForEachSample(a.clock, 0.0, a.baro_rate_hz, o.duration_s, [&](double since, double t) {
     const double e = rng.Gauss(baro_noise);

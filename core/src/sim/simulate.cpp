@@ -64,14 +64,21 @@ Eigen::Matrix3d ProbeToBody(const AircraftOptions& a) {
                    units::DegToRad(a.probe_roll_deg));
 }
 
-// First-order lag on the grid (exact for an input held over each step).
+// First-order lag on the grid, exact for an input linear between grid points (ramp invariant:
+// the held-input step would lead the continuous lag by half a step).
 void Lag(const std::vector<double>& in, double tau, double step, std::vector<double>& out) {
   out.resize(in.size());
   if (in.empty()) return;
-  const double keep = tau > 0.0 ? std::exp(-step / tau) : 0.0;
   out[0] = in[0];
-  // Backward step: with tau = 0 the output is the input itself (no one-step delay).
-  for (std::size_t i = 1; i < in.size(); ++i) out[i] = in[i] + (out[i - 1] - in[i]) * keep;
+  if (!(tau > 0.0)) {
+    out = in;
+    return;
+  }
+  const double e = std::exp(-step / tau);
+  const double g = tau / step * (1.0 - e);
+  for (std::size_t i = 1; i < in.size(); ++i) {
+    out[i] = e * out[i - 1] + (1.0 - g) * in[i] + (g - e) * in[i - 1];
+  }
 }
 
 Status Integrate(const FlightSimulationOptions& o, const WindField& field, GridState& g,

@@ -2,6 +2,7 @@
 // biases of paper 000 show exactly as injected, and a seed gives the same flight.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "probecal/core/potential_flow_probe.hpp"
@@ -54,18 +55,26 @@ TEST(SimSensors, EveryStreamFollowsItsClock) {
     const double ps = (1 - u) * t.static_pressure_pa[k] + u * t.static_pressure_pa[k + 1];
     EXPECT_NEAR(f->probe_daq.reference_pa[n], ps, 2e-4);
   }
-  // Autopilot: GPS utc - true start = (boot time - 95) / (1 - 25e-6). Its clock runs slow: 60 s
-  // of true time are 59.9985 s on it, so the last 5 Hz record is at 59.8 s.
+  // Autopilot GPS (issue 24): fixes on whole 200 ms epochs of UTC (0, 0.2, ..., 60 s: 301), each
+  // record stamped on the boot clock (95 s at the start, 25 ppm slow) 0-4 ms after its fix.
   const flight::AutopilotGps& gps = f->autopilot.gps;
-  ASSERT_EQ(gps.time_s.size(), 300u);
+  ASSERT_EQ(gps.time_s.size(), 301u);
+  double earliest = 1.0, latest = -1.0;
   for (std::size_t i = 0; i < gps.time_s.size(); ++i) {
-    EXPECT_NEAR(gps.utc_s[i] - t0, (gps.time_s[i] - 95.0) / (1.0 - 25e-6), 1e-6);
+    EXPECT_NEAR(gps.utc_s[i] - t0, 0.2 * static_cast<double>(i), 1e-6);
+    const double late = (gps.time_s[i] - 95.0) / (1.0 - 25e-6) - (gps.utc_s[i] - t0);
+    earliest = std::min(earliest, late);
+    latest = std::max(latest, late);
     EXPECT_EQ(gps.status[i], 3);
   }
+  EXPECT_GE(earliest, -1e-9);
+  EXPECT_LE(latest, 0.004 + 1e-9);
+  EXPECT_GT(latest - earliest, 0.003);  // the stamps do jitter
   ASSERT_TRUE(f->autopilot.utc_minus_boot_s.has_value());
-  EXPECT_NEAR(*f->autopilot.utc_minus_boot_s, t0 - 95.0, 1e-6);
+  EXPECT_NEAR(*f->autopilot.utc_minus_boot_s, t0 - 95.0, 0.0041);
   EXPECT_EQ(f->autopilot.attitude.time_s.size(), 3000u);
-  EXPECT_EQ(f->autopilot.airspeed.time_s.size(), 600u);
+  // ARSP: 10 Hz reads of the main loop (1 % rate error at most): 594-606 records in 60 s.
+  EXPECT_NEAR(static_cast<double>(f->autopilot.airspeed.time_s.size()), 600.0, 7.0);
   EXPECT_EQ(f->autopilot.baro.time_s.size(), 600u);
   // Sonic: 20 Hz, UTC + 0.25 s, drifting 10 ppm; it measures the field at its mast.
   auto field = WindField::Create(o.wind, o.seed);

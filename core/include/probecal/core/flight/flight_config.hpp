@@ -43,18 +43,43 @@ struct StreamFile {
   [[nodiscard]] bool present() const { return !file.empty(); }
 };
 
+// The autopilot airspeed's own response, which the probe's alignment models
+// (alignment.probe_daq.reference; docs/flight-config.md).
+struct ReferenceModel {
+  // What each airspeed record averages: auto = since the previous record for DataFlash
+  // (ArduPilot 4.x logs the mean of the sensor's samples since its last read) and nothing for
+  // ULog; none; since the previous record; or a fixed window of average_s ending at the stamp.
+  enum class Average { kAuto, kNone, kSincePreviousRecord, kFixed };
+  Average average = Average::kAuto;
+  double average_s = 0.0;
+  std::optional<double> time_constant_s;  // a first-order lag; empty: estimated
+  double max_time_constant_s = 2.0;
+  // The pitot this far behind the probe tip along the body x axis (m): it meets the air the probe
+  // met distance / airspeed earlier, a pure delay the airspeeds alone cannot tell from the clock.
+  double pitot_behind_probe_m = 0.0;
+};
+
 // How one stream's clock is tied to the reference clock.
 struct StreamAlignment {
   enum class Method { kAuto, kCorrelate, kUtc, kFixed };
   Method method = Method::kAuto;
-  double offset_s = 0.0;          // kFixed: stream clock + offset = reference clock
-  std::optional<double> guess_s;  // centre of the lag search (default: from UTC when known)
+  double offset_s = 0.0;            // kFixed: stream clock + offset = reference clock
+  std::optional<double> drift_ppm;  // a known clock drift (kFixed: 0 unless given); else estimated
+  std::optional<double> guess_s;    // centre of the lag search (default: from UTC when known)
+  ReferenceModel reference;         // probe_daq only
+  bool wind_triangle = true;        // probe_daq: also tie the probe to the INS (FitAirspeedTie)
 };
 
 struct AlignmentOptions {
   double max_lag_s = 60.0;       // search half-width around the guess
   double min_correlation = 0.5;  // weaker peaks are errors
   double max_ambiguity = 0.9;    // second peak / first peak above this is an error
+  // A constant delay of the autopilot's GPS records after their fix that the UTC tie cannot see
+  // (the envelope removes the varying part): the receiver's output latency, if known.
+  double gps_record_latency_s = 0.0;
+  // The prior spread of a sensor clock's drift against the reference (ApplyDriftPrior): crystal
+  // clocks run within tens of ppm. 0: the fitted drifts as they are.
+  double clock_drift_prior_ppm = 30.0;
   StreamAlignment probe_daq, ins, ptu;
 };
 

@@ -11,6 +11,7 @@
 //                       calls it again with corrected attitude, q scale and probe time shift
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,24 +37,71 @@ struct FlightStreams {
 Result<FlightStreams> LoadFlightStreams(const FlightConfig& config,
                                         const ProgressCallback& progress = {});
 
-// How one stream's clock was tied to the reference clock: stream time + offset_s = reference.
+// A line between two clocks: to = from + offset_s + drift_ppm 1e-6 (from - centre_s).
+struct LinearClock {
+  double offset_s = 0.0;
+  double drift_ppm = 0.0;
+  double centre_s = 0.0;  // on the "from" clock
+  [[nodiscard]] double Forward(double from) const {
+    return from + offset_s + 1e-6 * drift_ppm * (from - centre_s);
+  }
+  [[nodiscard]] double Inverse(double to) const {
+    const double k = 1e-6 * drift_ppm;
+    return (to - offset_s + k * centre_s) / (1.0 + k);
+  }
+  [[nodiscard]] double OffsetAt(double from) const { return Forward(from) - from; }
+};
+
+// One independent estimate of a stream's clock (ClockOffset::estimates), at the same centre.
+struct OffsetEstimate {
+  std::string source;  // "autopilot airspeed", "wind triangle", "GPS time", "GPS velocity"
+  double offset_s = 0.0;
+  double uncertainty_s = std::numeric_limits<double>::quiet_NaN();
+  double drift_ppm = 0.0;
+  double drift_uncertainty_ppm = std::numeric_limits<double>::quiet_NaN();
+  bool used = true;  // false: left out (it disagreed, or was only a check)
+};
+
+// How one stream's clock was tied to the reference clock: reference = stream + offset_s + drift
+// (stream - centre_s). Uncertainties are one standard deviation; 0 for what was given (fixed).
 struct ClockOffset {
   std::string stream;   // "probe_daq", "ins", "ptu"
-  std::string method;   // "correlate", "utc", "fixed"
+  std::string method;   // "correlate", "utc", "fixed", "none"
   std::string signals;  // what was correlated, e.g. "probe airspeed vs autopilot ARSP airspeed"
   double offset_s = 0.0;
-  double lag_s = 0.0;  // the correlation peak relative to the guess
+  double drift_ppm = 0.0;
+  double centre_s = 0.0;  // stream clock
+  double uncertainty_s = std::numeric_limits<double>::quiet_NaN();
+  double drift_uncertainty_ppm = std::numeric_limits<double>::quiet_NaN();
+  double lag_s = 0.0;  // the correlation peak relative to the guess; for "utc", the check's
+                       // difference from the offset
   double peak_correlation = 0.0;
   double second_peak_correlation = 0.0;
   double second_peak_lag_s = 0.0;
+  // probe_daq against the autopilot airspeed: the reference's modelled response (NaN: none).
+  double reference_time_constant_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_time_constant_uncertainty_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_average_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<OffsetEstimate> estimates;  // what was combined into offset_s (or checked)
+
+  [[nodiscard]] LinearClock Clock() const { return {offset_s, drift_ppm, centre_s}; }
+  [[nodiscard]] double ToReference(double stream_s) const { return Clock().Forward(stream_s); }
+  [[nodiscard]] double ToStream(double reference_s) const { return Clock().Inverse(reference_s); }
+  // The offset's standard deviation at a stream time (offset and drift uncertainties).
+  [[nodiscard]] double UncertaintyAt(double stream_s) const;
+  static ClockOffset Fixed(std::string stream, double offset_s, double drift_ppm = 0.0);
 };
 
 // The flight on the output time base (reference clock), ready for the wind equation.
 struct AlignedFlight {
   double output_rate_hz = 200.0;
-  double utc_minus_reference_s = 0.0;  // UTC (Unix s) = reference time + this
+  // UTC (Unix s) = utc.Forward(reference time); utc_minus_reference_s is its offset at its centre.
+  LinearClock utc;
+  double utc_minus_reference_s = 0.0;
+  double utc_uncertainty_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<ClockOffset> offsets;
-  std::vector<double> time_s;  // reference clock
+  std::vector<std::string> warnings;  // what the alignment found doubtful (named per stream)
+  std::vector<double> time_s;         // reference clock
   // INS at the output times.
   std::vector<double> yaw_deg, pitch_deg, roll_deg, p_rad_s, q_rad_s, r_rad_s;
   std::vector<double> lat_deg, lon_deg, alt_m, vn, ve, vd;

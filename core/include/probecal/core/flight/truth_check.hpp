@@ -18,11 +18,17 @@ struct ComponentError {
   double bias = 0.0;  // mean(estimate - truth)
 };
 
+// A clock offset against the truth clocks (reference clock - stream clock at the same instant,
+// which drifts when the clocks run at different rates): at the estimate's centre, and the
+// largest error over the output time span.
 struct OffsetError {
   std::string stream;
   double found_s = 0.0;
-  double true_s = 0.0;  // from the truth clocks: reference clock - stream clock
+  double true_s = 0.0;
   double error_s = 0.0;
+  double uncertainty_s = 0.0;  // the estimate's own 1 sigma at its centre
+  double max_error_s = 0.0;    // the largest |error| over the output time span
+  double drift_error_ppm = 0.0;
 };
 
 struct TruthComparison {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -159,6 +160,9 @@ struct ProbeDaqOptions {
 struct InsOptions {
   double rate_hz = 200.0;  // also the rate of the truth and of the internal state
   ClockOptions clock{41.0, 0.0};
+  // Packets carry the INS's GPS time (VN-300 TimeGps); false: TimeStartup only, as an INS
+  // without GPS time output (or a configuration that leaves the field out) writes them.
+  bool gps_time = true;
   double velocity_noise_mps = 0.05;
   double pitch_roll_noise_deg = 0.1;
   double heading_noise_deg = 0.3;
@@ -167,17 +171,46 @@ struct InsOptions {
   [[nodiscard]] Status Validate() const;
 };
 
+// How the autopilot's logged airspeed (ARSP) follows the true airspeed.
+//   kReadPeriodMean  ArduPilot 4.x (../shared/REFERENCE.md section 12): at each read
+//   (airspeed_rate_hz)
+//                    the driver returns the mean of the differential pressures sampled since the
+//                    previous read (airspeed_sensor_rate_hz), so the record is about half a read
+//                    period late; the row is stamped at the read and logs the unfiltered airspeed
+//   kInstantaneous   the airspeed at the record's time stamp (an ideal sensor)
+// Either way the pressure first passes a first-order lag of airspeed_lag_s (tubing; 0.3 s is
+// the IIR older firmware logged), a stress case up to 0.5 s.
+enum class AirspeedModel { kReadPeriodMean, kInstantaneous };
+std::string_view ToString(AirspeedModel m);  // "read-period-mean" | "instantaneous"
+
 struct AutopilotOptions {
   ClockOptions clock{95.0, 0.0};
   double attitude_rate_hz = 50.0;
-  double gps_rate_hz = 5.0;  // 5 or 10
+  double gps_rate_hz = 5.0;  // 5 or 10; fixes fall on whole multiples of 1/rate of UTC
+  // Each GPS record is stamped (TimeUS) this long after its fix, uniformly at random within
+  // [min, max] (receiver output and driver latency); its GMS/GWk are those of the fix.
+  double gps_latency_min_s = 0.0;
+  double gps_latency_max_s = 0.004;
   double airspeed_rate_hz = 10.0;
+  // The differential-pressure sensor's own conversions (ArduPilot's MS4525/SDP3X timer: 50 Hz,
+  // on the boot clock, at a random phase). The reads run in the main loop, which follows the
+  // IMU's clock: their interval differs from 1/airspeed_rate_hz by up to airspeed_read_rate_error
+  // (a fraction, drawn per flight) and each read jitters by up to +-airspeed_read_jitter_s.
+  double airspeed_sensor_rate_hz = 50.0;
+  double airspeed_read_rate_error = 0.01;
+  double airspeed_read_jitter_s = 0.001;
+  AirspeedModel airspeed_model = AirspeedModel::kReadPeriodMean;
   double baro_rate_hz = 10.0;
-  double airspeed_lag_s = 0.3;
+  double airspeed_lag_s = 0.0;
+  // The pitot this far behind the probe tip (m): it sees the airspeed the tip saw distance /
+  // airspeed earlier (a wing or fuselage pitot; gusts reach the nose first).
+  double pitot_behind_probe_m = 0.35;
   double attitude_noise_deg = 0.3;
   double gps_velocity_noise_mps = 0.1;
   double gps_position_noise_m = 0.5;
-  double airspeed_noise_mps = 0.1;
+  // Per record: an MS4525DO (0.84 Pa a count, ~1.5 Pa rms a reading) averaged over the ~10
+  // readings of a 10 Hz read is ~0.5 Pa, 0.03 m/s at 18 m/s; 0.05 allows for quantisation.
+  double airspeed_noise_mps = 0.05;
   double baro_noise_pa = 3.0;
   [[nodiscard]] Status Validate() const;
 };

@@ -1,0 +1,306 @@
+// The probe's clock from the INS through the wind triangle (clock_estimation.hpp,
+// FitAirspeedTie). With the probe's airspeed x read at the trial clock, each block of samples
+// (about 50 ms, means of the squares) gives one row of the linear model
+//     |G|^2 = b x^2 + 2 G.W_k - c_k,     c_k = |W_k|^2 taken free,
+// with the wind W_k constant over window k; the offset (and drift) minimise the residual sum of
+// squares with b, W_k, c_k solved at every trial (variable projection). A scan, golden section
+// and Nelder-Mead find the minimum; its curvature, inflated by the residuals' lag-one
+// autocorrelation, gives the uncertainty.
+#include <nlopt.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "probecal/core/flight/clock_estimation.hpp"
+#include "uniform_signal.hpp"
+
+namespace probecal::flight {
+namespace {
+
+struct Block {
+  std::size_t first = 0, count = 0;  // reference samples
+  int window = 0;
+  double g2 = 0.0, gn = 0.0, ge = 0.0, gd = 0.0;  // means
+};
+
+class Tie {
+ public:
+  Tie(const detail::UniformSignal& x, std::span<const double> t, std::vector<Block> blocks,
+      int windows, double centre)
+      : x_(x), t_(t), blocks_(std::move(blocks)), windows_(windows), centre_(centre) {}
+
+  int evaluations = 0;
+  [[nodiscard]] double centre() const { return centre_; }
+  [[nodiscard]] std::size_t size() const { return blocks_.size(); }
+  // Leave the blocks [first, last) out (a jackknife sample); Include() takes all again.
+  void Exclude(std::size_t first, std::size_t last) {
+    skip_first_ = first;
+    skip_last_ = last;
+  }
+  void Include() { skip_first_ = skip_last_ = 0; }
+  [[nodiscard]] int parameters() const { return 1 + 4 * windows_; }
+
+  // The residual sum of squares at a clock; `residuals` (per block) and the scale on request.
+  double Rss(double offset, double drift_ppm, std::vector<double>* residuals = nullptr,
+             double* scale = nullptr) {
+    ++evaluations;
+    const double k = 1e-6 * drift_ppm;
+    const int p = parameters();
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(p, p);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
+    rows_.resize(blocks_.size());
+    double yy = 0.0;
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      if (b >= skip_first_ && b < skip_last_) continue;
+      const Block& blk = blocks_[b];
+      double x2 = 0.0;
+      for (std::size_t i = blk.first; i < blk.first + blk.count; ++i) {
+        const double v = x_.At((t_[i] - offset + k * centre_) / (1.0 + k));
+        x2 += v * v;
+      }
+      x2 /= static_cast<double>(blk.count);
+      rows_[b] = x2;
+      const int w = 1 + 4 * blk.window;
+      const double row[5] = {x2, 2.0 * blk.gn, 2.0 * blk.ge, 2.0 * blk.gd, -1.0};
+      const int index[5] = {0, w, w + 1, w + 2, w + 3};
+      for (int r = 0; r < 5; ++r) {
+        rhs(index[r]) += row[r] * blk.g2;
+        for (int c = 0; c < 5; ++c) a(index[r], index[c]) += row[r] * row[c];
+      }
+      yy += blk.g2 * blk.g2;
+    }
+    // A window left without blocks by the exclusion has no rows: keep its unknowns at zero.
+    for (int k = 0; k < p; ++k) {
+      if (a(k, k) == 0.0) a(k, k) = 1.0;
+    }
+    const Eigen::VectorXd beta = a.ldlt().solve(rhs);
+    if (!beta.allFinite() || !(beta(0) > 0.0)) return std::numeric_limits<double>::infinity();
+    double rss = 0.0;
+    if (residuals != nullptr) residuals->resize(blocks_.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      if (b >= skip_first_ && b < skip_last_) {
+        if (residuals != nullptr) (*residuals)[b] = 0.0;
+        continue;
+      }
+      const Block& blk = blocks_[b];
+      const int w = 1 + 4 * blk.window;
+      const double model = beta(0) * rows_[b] +
+                           2.0 * (beta(w) * blk.gn + beta(w + 1) * blk.ge + beta(w + 2) * blk.gd) -
+                           beta(w + 3);
+      const double r = blk.g2 - model;
+      rss += r * r;
+      if (residuals != nullptr) (*residuals)[b] = r;
+    }
+    if (scale != nullptr) *scale = beta(0);
+    (void)yy;
+    return rss;
+  }
+
+ private:
+  const detail::UniformSignal& x_;
+  std::span<const double> t_;
+  std::vector<Block> blocks_;
+  int windows_;
+  double centre_;
+  std::size_t skip_first_ = 0, skip_last_ = 0;
+  std::vector<double> rows_;
+};
+
+struct Trial {
+  Tie* tie;
+  double drift;
+  bool drift_free;
+};
+
+double Objective(unsigned /*n*/, const double* v, double* /*grad*/, void* data) {
+  auto* t = static_cast<Trial*>(data);
+  const double r = t->tie->Rss(v[0], t->drift_free ? v[1] : t->drift);
+  return std::isfinite(r) ? r : 1e300;
+}
+
+}  // namespace
+
+Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const double> x,
+                                      std::span<const double> t, std::span<const double> g_n,
+                                      std::span<const double> g_e, std::span<const double> g_d,
+                                      double initial_offset_s, double width,
+                                      std::optional<double> drift, double window_s) {
+  if (!(dt_s > 0.0) || t.size() < 100 || g_n.size() != t.size() || g_e.size() != t.size() ||
+      g_d.size() != t.size() || !(width > 0.0) || !(window_s >= 10.0) ||
+      !std::isfinite(initial_offset_s)) {
+    return MakeError(ErrorCode::kInvalidArgument, "airspeed tie: bad arguments");
+  }
+  const detail::UniformSignal signal(t0_s, dt_s, x);
+  if (!signal.Usable()) {
+    return MakeError(ErrorCode::kInvalidArgument, "airspeed tie: the probe airspeed is unusable");
+  }
+  const double step = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  const auto per_block = static_cast<std::size_t>(std::max(1.0, std::round(0.05 / step)));
+  // Blocks inside the probe record under every trial offset, with finite G throughout.
+  std::vector<Block> blocks;
+  double sum_s = 0.0;
+  std::size_t samples = 0;
+  for (std::size_t first = 0; first + per_block <= t.size(); first += per_block) {
+    Block b;
+    b.first = first;
+    b.count = per_block;
+    const double s_lo = t[first] - initial_offset_s - width - 0.05;
+    const double s_hi = t[first + per_block - 1] - initial_offset_s + width + 0.05;
+    if (s_lo < signal.Start() || s_hi > signal.End() || !signal.Clean(s_lo, s_hi)) continue;
+    bool ok = true;
+    for (std::size_t i = first; i < first + per_block && ok; ++i) {
+      const double n = g_n[i], e = g_e[i], d = g_d[i];
+      if (!std::isfinite(n + e + d)) {
+        ok = false;
+        break;
+      }
+      b.g2 += n * n + e * e + d * d;
+      b.gn += n;
+      b.ge += e;
+      b.gd += d;
+    }
+    if (!ok) continue;
+    const auto c = static_cast<double>(per_block);
+    b.g2 /= c, b.gn /= c, b.ge /= c, b.gd /= c;
+    blocks.push_back(b);
+    sum_s += t[first] - initial_offset_s;
+    samples += per_block;
+  }
+  if (blocks.size() < 200) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "airspeed tie: too little of the INS record overlaps the probe's");
+  }
+  // Windows of about window_s (a short last one joins the one before).
+  const double start = t[blocks.front().first], end = t[blocks.back().first];
+  const int windows = std::max(1, static_cast<int>(std::floor((end - start) / window_s)));
+  for (Block& b : blocks) {
+    b.window = std::min(windows - 1, static_cast<int>((t[b.first] - start) / window_s));
+  }
+  const double centre = sum_s / static_cast<double>(blocks.size());
+  Tie tie(signal, t, std::move(blocks), windows, centre);
+  const double d0 = drift.value_or(0.0);
+  // Scan and golden section of the offset, then the offset and drift together.
+  const double scan = std::clamp(width / 50.0, 0.001, 0.05);
+  double best = initial_offset_s, best_rss = std::numeric_limits<double>::infinity();
+  for (double d = initial_offset_s - width; d <= initial_offset_s + width + 1e-12; d += scan) {
+    const double r = tie.Rss(d, d0);
+    if (r < best_rss) {
+      best_rss = r;
+      best = d;
+    }
+  }
+  if (!std::isfinite(best_rss)) {
+    return MakeError(ErrorCode::kNumerical, "airspeed tie: no offset fits the wind triangle");
+  }
+  {
+    constexpr double kG = 0.6180339887498949;
+    double a = best - scan, b = best + scan;
+    double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
+    double f1 = tie.Rss(x1, d0), f2 = tie.Rss(x2, d0);
+    while (b - a > 1e-6) {
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Rss(x1, d0);
+      } else {
+        a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Rss(x2, d0);
+      }
+    }
+    best = 0.5 * (a + b);
+  }
+  const bool drift_free = !drift;
+  double drift_ppm = d0;
+  if (drift_free) {
+    Trial trial{&tie, d0, true};
+    std::vector<double> v{best, 0.0};
+    try {
+      nlopt::opt opt(nlopt::LN_NELDERMEAD, 2);
+      opt.set_lower_bounds({best - scan, -1000.0});
+      opt.set_upper_bounds({best + scan, 1000.0});
+      opt.set_initial_step({0.002, 10.0});
+      opt.set_xtol_abs({1e-6, 0.01});
+      opt.set_ftol_rel(1e-14);
+      opt.set_maxeval(300);
+      opt.set_min_objective(Objective, &trial);
+      double f = 0.0;
+      opt.optimize(v, f);
+    } catch (const std::exception&) {
+      // Nelder-Mead's roundoff stop: v holds its best point.
+    }
+    best = v[0];
+    drift_ppm = v[1];
+  }
+  // Uncertainty: the Hessian of the RSS in (offset, drift), sigma^2 from the residuals.
+  std::vector<double> residual;
+  double scale = 1.0;
+  const double rss = tie.Rss(best, drift_ppm, &residual, &scale);
+  double lag1 = 0.0, sum2 = 0.0;
+  for (std::size_t i = 0; i < residual.size(); ++i) {
+    sum2 += residual[i] * residual[i];
+    if (i > 0) lag1 += residual[i] * residual[i - 1];
+  }
+  const double rho = sum2 > 0.0 ? std::clamp(lag1 / sum2, 0.0, 0.98) : 0.0;
+  const auto n = static_cast<double>(tie.size());
+  const double sigma2 = rss / std::max(1.0, n - tie.parameters() - 2.0) * (1.0 + rho) / (1.0 - rho);
+  const double h0 = 1e-3, h1 = 2.0;
+  const auto f = [&](double a, double b) { return tie.Rss(best + a, drift_ppm + b); };
+  Eigen::Matrix2d hess;
+  hess(0, 0) = (f(h0, 0) - 2.0 * rss + f(-h0, 0)) / (h0 * h0);
+  if (drift_free) {
+    hess(1, 1) = (f(0, h1) - 2.0 * rss + f(0, -h1)) / (h1 * h1);
+    hess(0, 1) = hess(1, 0) = (f(h0, h1) - f(h0, -h1) - f(-h0, h1) + f(-h0, -h1)) / (4 * h0 * h1);
+  } else {
+    hess(1, 1) = 1.0;
+    hess(0, 1) = hess(1, 0) = 0.0;
+  }
+  AirspeedTieFit out;
+  const Eigen::Matrix2d cov = 2.0 * sigma2 * hess.inverse();
+  // A jackknife over eight groups of blocks: the INS velocity's slow errors and gusts show as the
+  // groups' disagreement, which the residuals' lag-one correlation does not see.
+  double jackknife = 0.0;
+  {
+    constexpr std::size_t kGroups = 8;
+    const double half = std::max(0.02, 5.0 * std::sqrt(std::max(0.0, cov(0, 0))));
+    std::vector<double> offsets;
+    for (std::size_t k = 0; k < kGroups; ++k) {
+      tie.Exclude(k * tie.size() / kGroups, (k + 1) * tie.size() / kGroups);
+      constexpr double kG = 0.6180339887498949;
+      double a = best - half, b = best + half;
+      double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
+      double f1 = tie.Rss(x1, drift_ppm), f2 = tie.Rss(x2, drift_ppm);
+      while (b - a > 1e-5) {
+        if (f1 < f2) {
+          b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Rss(x1, drift_ppm);
+        } else {
+          a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Rss(x2, drift_ppm);
+        }
+      }
+      offsets.push_back(0.5 * (a + b));
+    }
+    tie.Include();
+    double mean = 0.0, ss = 0.0;
+    for (double v : offsets) mean += v;
+    mean /= static_cast<double>(kGroups);
+    for (double v : offsets) ss += (v - mean) * (v - mean);
+    jackknife = std::sqrt(ss * (kGroups - 1.0) / kGroups);
+  }
+  out.clock.offset_s = best;
+  out.clock.drift_ppm = drift_ppm;
+  out.clock.centre_s = tie.centre();
+  out.clock.offset_sigma_s = hess(0, 0) > 0.0 && cov(0, 0) > 0.0
+                                 ? std::max(std::sqrt(cov(0, 0)), jackknife)
+                                 : std::numeric_limits<double>::infinity();
+  out.clock.drift_sigma_ppm =
+      drift_free
+          ? (cov(1, 1) > 0.0 ? std::sqrt(cov(1, 1)) : std::numeric_limits<double>::infinity())
+          : 0.0;
+  out.clock.samples = samples;
+  out.residual_rms = std::sqrt(rss / n);
+  out.scale = scale;
+  out.windows = windows;
+  out.evaluations = tie.evaluations;
+  return out;
+}
+
+}  // namespace probecal::flight

@@ -1,0 +1,241 @@
+// Scenario presets and one case of the flight-chain study (flight_study.hpp).
+#include "flight_study.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "probecal/calibration/synthetic_flight_files.hpp"
+#include "probecal/core/flight/flight_process.hpp"
+#include "probecal/core/flight/truth_check.hpp"
+#include "probecal/core/sim/synthetic_flight.hpp"
+
+namespace probecal::study {
+namespace {
+
+// A uniform draw in [lo, hi) from the seed and a purpose (independent of the flight's own
+// random streams).
+double Draw(std::uint64_t seed, std::uint64_t purpose, double lo, double hi) {
+  std::uint64_t x = seed * 0x9E3779B97F4A7C15ULL + purpose * 0xBF58476D1CE4E5B9ULL + 1;
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ULL;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBULL;
+  x ^= x >> 31;
+  return lo + (hi - lo) * static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+sim::TurbulenceOptions Turbulence() {
+  sim::TurbulenceOptions t;
+  t.enabled = true;
+  t.sigma_u_mps = t.sigma_v_mps = t.sigma_w_mps = 0.5;
+  t.uw_covariance_m2_s2 = -0.05;
+  t.integral_length_m = 100.0;
+  return t;
+}
+
+std::atomic<int> g_case_counter{0};
+
+}  // namespace
+
+std::string_view ToString(Scenario s) {
+  switch (s) {
+    case Scenario::kLaminarOrbit:
+      return "laminar-orbit";
+    case Scenario::kTurbulentOrbit:
+      return "turbulent-orbit";
+    case Scenario::kSteppedTurbulent:
+      return "stepped-turbulent";
+    case Scenario::kRacetrack:
+      return "racetrack";
+  }
+  return "";
+}
+
+std::optional<Scenario> ParseScenario(std::string_view text) {
+  for (Scenario s : {Scenario::kLaminarOrbit, Scenario::kTurbulentOrbit,
+                     Scenario::kSteppedTurbulent, Scenario::kRacetrack}) {
+    if (text == ToString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+std::string_view ToString(Biases b) {
+  return b == Biases::kNone ? "none" : b == Biases::kPaper000 ? "paper000" : "table1";
+}
+
+sim::FlightSimulationOptions MakeOptions(const CaseSettings& c) {
+  sim::FlightSimulationOptions o;
+  const std::uint64_t s = c.seed;
+  o.seed = s;
+  o.flight_id = std::string(ToString(c.scenario)) + "-" + std::to_string(s);
+  o.duration_s = 300.0;
+  o.trajectory.kind = sim::TrajectoryKind::kOrbit;
+  o.trajectory.altitude_agl_m = 50.0;
+  o.trajectory.start_bearing_deg = Draw(s, 1, 0.0, 360.0);
+  o.trajectory.turn = Draw(s, 2, 0.0, 1.0) < 0.5 ? sim::TurnDirection::kClockwise
+                                                 : sim::TurnDirection::kCounterClockwise;
+  o.trajectory.airspeed_changes = {{60.0 + Draw(s, 3, -10, 10), 20.0 + Draw(s, 4, -0.5, 0.5)},
+                                   {160.0 + Draw(s, 5, -10, 10), 17.0 + Draw(s, 6, -0.5, 0.5)},
+                                   {260.0 + Draw(s, 7, -10, 10), 19.0 + Draw(s, 8, -0.5, 0.5)}};
+  o.wind.speed_mps = 5.0 + Draw(s, 9, -1.0, 1.0);
+  o.wind.from_direction_deg = Draw(s, 10, 0.0, 360.0);
+  o.wind.reference_height_m = 50.0;
+  // Sensor noise as the flight tests use it: white noise at 200 Hz of a real INS's quoted
+  // accuracy would be 0.1 m/s of wind by itself, while real INS errors are slow.
+  o.sensors.noise = c.noise;
+  o.sensors.ins.velocity_noise_mps = 0.01;
+  o.sensors.ins.pitch_roll_noise_deg = 0.02;
+  o.sensors.ins.heading_noise_deg = 0.05;
+  o.sensors.probe_daq.noise_pa = 0.5;
+  o.sensors.ins.gps_time = c.ins_gps_time;
+  o.sensors.autopilot.airspeed_lag_s = c.reference_lag_s;
+  // Crystal clocks: tens of ppm.
+  o.sensors.probe_daq.clock.drift_ppm = Draw(s, 11, -30.0, 30.0);
+  o.sensors.ins.clock.drift_ppm = Draw(s, 12, -10.0, 10.0);
+  o.sensors.autopilot.clock.drift_ppm = Draw(s, 13, -20.0, 20.0);
+  switch (c.scenario) {
+    case Scenario::kLaminarOrbit:
+      break;
+    case Scenario::kTurbulentOrbit:
+      o.wind.turbulence = Turbulence();
+      break;
+    case Scenario::kSteppedTurbulent:
+      o.duration_s = 620.0;
+      o.trajectory.kind = sim::TrajectoryKind::kSteppedOrbits;
+      o.trajectory.levels = {{40.0, 200.0}, {100.0, 200.0}, {160.0, 200.0}};
+      o.trajectory.climb_rate_mps = 2.0;
+      o.trajectory.airspeed_changes.clear();
+      o.wind.turbulence = Turbulence();
+      break;
+    case Scenario::kRacetrack:
+      o.duration_s = 500.0;
+      o.trajectory.kind = sim::TrajectoryKind::kRacetrack;
+      o.trajectory.leg_length_m = 1200.0;
+      o.trajectory.leg_heading_deg = Draw(s, 14, 0.0, 180.0);
+      break;
+  }
+  if (c.duration_s > 0.0) o.duration_s = c.duration_s;
+  switch (c.biases) {
+    case Biases::kNone:
+      o.biases = {};
+      break;
+    case Biases::kPaper000:
+      o.biases = sim::BiasOptions::Paper000();
+      break;
+    case Biases::kTableOne:
+      o.biases = {-3.9, 0.78, 1.3, 1.15, 2.6};  // paper 000 Table 1, sUAS 2 at 10:10 MDT
+      break;
+  }
+  return o;
+}
+
+CaseResult RunFlightCase(const CaseSettings& settings) {
+  CaseResult out;
+  out.settings = settings;
+  const auto fail = [&](const Error& e) {
+    out.error = e.ToString();
+    return out;
+  };
+  const sim::FlightSimulationOptions options = MakeOptions(settings);
+  auto flight = sim::SimulateFlight(options);
+  if (!flight) return fail(flight.error());
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("probecal-study-" + std::to_string(::getpid()) +
+                                                "-" + std::to_string(g_case_counter.fetch_add(1)));
+  std::filesystem::remove_all(dir);
+  auto fit = calibration::WriteSyntheticFlightFiles(*flight, dir, {});
+  if (!fit) return fail(fit.error());
+  auto config = flight::ReadFlightConfig(dir / "flight.json");
+  if (!config) return fail(config.error());
+  sim::TruthFile truth;
+  truth.truth = flight->truth;
+  truth.clocks = flight->clocks;
+  truth.biases = options.biases;
+  const sim::ClockTruth* ap = flight->Clock("autopilot");
+  const sim::ClockTruth* daq = flight->Clock("probe_daq");
+  if (settings.true_probe_offset && ap != nullptr && daq != nullptr) {
+    // reference = r_ap + (1 + d_ap) t, stream = r_daq + (1 + d_daq) t.
+    const double ratio = (1.0 + 1e-6 * ap->drift_ppm) / (1.0 + 1e-6 * daq->drift_ppm);
+    config->alignment.probe_daq.method = flight::StreamAlignment::Method::kFixed;
+    config->alignment.probe_daq.offset_s = ap->reading_at_start_s - ratio * daq->reading_at_start_s;
+    config->alignment.probe_daq.drift_ppm = 1e6 * (ratio - 1.0);
+  }
+  auto streams = flight::LoadFlightStreams(*config);
+  if (!streams) return fail(streams.error());
+  auto aligned = flight::AlignFlight(*config, *streams, fit->calibration);
+  std::filesystem::remove_all(dir);
+  if (!aligned) return fail(aligned.error());
+  auto wind = flight::ComputeFlightWind(*config, *aligned, fit->calibration);
+  if (!wind) return fail(wind.error());
+  auto cmp = flight::CompareWithTruth(wind->wind, *aligned, truth, 8.0);
+  if (!cmp) return fail(cmp.error());
+  out.wind_rmse = {cmp->east.rmse, cmp->north.rmse, cmp->up.rmse};
+  for (const flight::OffsetError& e : cmp->offsets) {
+    OffsetResult* r = e.stream == "probe_daq" ? &out.probe : e.stream == "ins" ? &out.ins : nullptr;
+    if (r == nullptr) continue;
+    r->error_s = e.error_s;
+    r->max_error_s = e.max_error_s;
+    r->uncertainty_s = e.uncertainty_s;
+  }
+  for (const flight::ClockOffset& c : aligned->offsets) {
+    if (c.stream != "probe_daq") continue;
+    out.reference_tau_s = c.reference_time_constant_s;
+    out.reference_tau_sigma_s = c.reference_time_constant_uncertainty_s;
+    const double true_offset = c.offset_s - out.probe.error_s;
+    for (const flight::OffsetEstimate& e : c.estimates) {
+      const int k = e.source == "autopilot airspeed" ? 0 : e.source == "wind triangle" ? 1 : -1;
+      if (k < 0) continue;
+      out.probe_estimates[k].error_s = e.offset_s - true_offset;
+      out.probe_estimates[k].uncertainty_s = e.uncertainty_s;
+      out.probe_estimate_used[k] = e.used;
+    }
+  }
+  if (ap != nullptr) {
+    // UTC - boot at the tie's centre b: UTC = t0 + (b - r0) / (1 + d).
+    const double b = aligned->utc.centre_s;
+    const double true_offset =
+        options.start_unix_s + (b - ap->reading_at_start_s) / (1.0 + 1e-6 * ap->drift_ppm) - b;
+    out.utc.error_s = aligned->utc.offset_s - true_offset;
+    out.utc.uncertainty_s = aligned->utc_uncertainty_s;
+    out.utc.max_error_s = std::abs(out.utc.error_s);
+  }
+  out.warnings = aligned->warnings;
+  if (settings.correct) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto s = bias::EstimateBiases(*config, *aligned, fit->calibration, settings.correction);
+    out.correction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!s) return fail(s.error());
+    auto corrected = flight::ComputeFlightWind(*config, *aligned, fit->calibration, s->parameters);
+    if (!corrected) return fail(corrected.error());
+    auto c2 = flight::CompareWithTruth(corrected->wind, *aligned, truth, 8.0);
+    if (!c2) return fail(c2.error());
+    out.corrected_rmse = {c2->east.rmse, c2->north.rmse, c2->up.rmse};
+    double sum = 0.0;
+    std::size_t n = 0;
+    const auto& a = wind->wind;
+    const auto& b = corrected->wind;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      const double d = std::pow(b.eastward[i] - a.eastward[i], 2) +
+                       std::pow(b.northward[i] - a.northward[i], 2) +
+                       std::pow(b.upward[i] - a.upward[i], 2);
+      if (!std::isfinite(d)) continue;
+      sum += d / 3.0;
+      ++n;
+    }
+    out.correction_change_rms = n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+    out.estimate = bias::ToArray(s->parameters);
+    out.uncertainty = bias::Uncertainty(*s);
+    const sim::BiasOptions& t = options.biases;
+    out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
+    out.applied.fill(true);
+    out.correction_warnings = s->warnings;
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace probecal::study
