@@ -77,6 +77,20 @@ nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
     }
     j["parts"] = parts;
   }
+  // Issue 24: what was applied and why not; the estimate with every parameter free.
+  static const char* kNames[] = {"delta_theta_deg", "delta_phi_deg", "delta_gamma_deg", "zeta",
+                                 "delta_t_s"};
+  nlohmann::json decisions = nlohmann::json::object();
+  for (int k = 0; k < bias::kParameters; ++k) {
+    const bias::ParameterDecision& d = s.decisions[static_cast<std::size_t>(k)];
+    decisions[kNames[k]] = {{"applied", d.applied},
+                            {"reason", d.applied ? "determined and significant" : d.reason},
+                            {"estimate", Num(d.estimate)},
+                            {"sigma", Num(d.sigma)},
+                            {"significance", Num(d.significance)}};
+  }
+  j["decisions"] = decisions;
+  j["estimated"] = ParametersJson(bias::ToArray(s.estimated));
   j["delta_t_systematic_s"] = s.dt_systematic_s;
   if (std::isfinite(s.dt_scan_sigma_s)) j["delta_t_scan_sigma_s"] = s.dt_scan_sigma_s;
   j["uncertainty"] = ParametersJson(bias::Uncertainty(s));
@@ -275,6 +289,10 @@ int RunFlightCorrect(const QStringList& arguments) {
   if (parser.isSet(QStringLiteral("json"))) {
     nlohmann::json j = SummaryJson(*summary);
     j.update(EvidenceJson(evidence));
+    // The clocks delta_t_s is relative to (the probe's offset already holds any lag the
+    // alignment found).
+    j["clock_offsets"] = ClockOffsetsJson(*aligned);
+    j["alignment_warnings"] = aligned->warnings;
     if (stored) j["stored_record"] = {{"aircraft", stored->aircraft}, {"id", stored->id}};
     j["config"] = config_path.toStdString();
     if (!out_path.isEmpty()) j["output"] = out_path.toStdString();
@@ -315,7 +333,19 @@ int RunFlightCorrect(const QStringList& arguments) {
     std::printf("  objective %.4g -> %.4g, |<W>| %.3f -> %.3f m/s, %d evaluations, %.2f s\n",
                 summary->objective_before, summary->objective_after, summary->mean_w_before,
                 summary->mean_w_after, summary->iterations, summary->elapsed_s);
+    static const char* kShort[] = {"dtheta", "dphi", "dgamma", "zeta", "dt"};
+    for (int k = 0; k < bias::kParameters; ++k) {
+      const bias::ParameterDecision& d = summary->decisions[static_cast<std::size_t>(k)];
+      if (!d.applied) std::printf("  %s not applied: %s\n", kShort[k], d.reason.c_str());
+    }
+    for (const flight::ClockOffset& c : aligned->offsets) {
+      if (c.stream == "probe_daq") {
+        std::printf("  dt is relative to the probe clock offset %+.4f s +- %.1f ms (%s)\n",
+                    c.offset_s, 1e3 * c.uncertainty_s, c.method.c_str());
+      }
+    }
     for (const auto& w : summary->warnings) std::printf("  warning: %s\n", w.c_str());
+    for (const auto& w : aligned->warnings) std::printf("  warning: %s\n", w.c_str());
   }
   return kExitOk;
 }

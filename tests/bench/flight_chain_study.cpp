@@ -6,8 +6,8 @@
 //
 //   probecal_flight_chain_study [--scenarios laminar-orbit,turbulent-orbit,...] [--seeds N]
 //       [--first-seed K] [--lags 0,0.1,0.3,0.5] [--ins-gps on,off] [--noise on,off]
-//       [--biases none,paper000,table1] [--correct] [--true-probe-offset] [--duration S]
-//       [--threads N] [--csv FILE]
+//       [--biases none,paper000,table1] [--correct [--method staged|joint|paper] [--spread N]
+//       [--no-gate]] [--true-probe-offset] [--duration S] [--threads N] [--csv FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
   std::vector<bool> gps = {true, false}, noise = {true};
   std::vector<Biases> biases = {Biases::kNone};
   int seeds = 10, first_seed = 1, threads = 2;
-  bool correct = false, true_probe = false;
+  bool correct = false, true_probe = false, gate = true;
+  probecal::bias::BiasMethod method = probecal::bias::BiasMethod::kStaged;
+  int spread = 3;
   double duration = 0.0;
   std::string csv_path;
   for (int i = 1; i < argc; ++i) {
@@ -119,6 +121,15 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--correct") {
       correct = true;
+    } else if (a == "--method") {
+      const std::string m = value();
+      auto parsed = probecal::bias::ParseBiasMethod(m);
+      if (!parsed) Usage("--method: staged, joint or paper");
+      method = *parsed;
+    } else if (a == "--spread") {
+      spread = std::atoi(value().c_str());
+    } else if (a == "--no-gate") {
+      gate = false;
     } else if (a == "--true-probe-offset") {
       true_probe = true;
     } else if (a == "--duration") {
@@ -149,6 +160,9 @@ int main(int argc, char** argv) {
               c.duration_s = duration;
               c.correct = correct;
               c.true_probe_offset = true_probe;
+              c.correction.method = method;
+              c.correction.spread_parts = spread;
+              c.correction.gate = gate;
               cases.push_back(c);
             }
           }

@@ -1,6 +1,6 @@
 // Issue 6 acceptance 1, 2 and 6 on a laminar orbit with paper 000's biases (sensor noise on):
 // the staged (default) and the joint method recover dtheta and dgamma within 0.15 deg, zeta
-// within 0.2 %, dt within 5 ms and dphi within twice its reported standard deviation, and the
+// within 0.2 %, dt within 5 ms, and name dphi as not determined on the orbit (issue 24), and the
 // corrected wind is within 0.1 m/s RMSE of the truth; the paper's literal order is run and its
 // result recorded; bad segments and options are errors.
 #include <gtest/gtest.h>
@@ -78,9 +78,21 @@ TEST(BiasCorrection, JointAgreesAndReportsUncertaintiesThatCoverTheErrors) {
   ExpectRecovered(*s, f.truth.biases);
   EXPECT_LE(after, 0.1);
   ASSERT_TRUE(s->sigma.has_value());
-  EXPECT_LE(std::abs(s->parameters.delta_phi_deg - f.truth.biases.dphi_deg),
-            2.0 * (*s->sigma)[kDeltaPhi] + 0.05);
-  for (double sd : *s->sigma) EXPECT_GT(sd, 0.0);
+  // Issue 24: on an orbit dphi is not determined (it acts like dgamma * alpha): held at 0 and
+  // named, not tied to a prior whose sigma would read as an estimate; the others' uncertainty
+  // includes what dphi may be, and covers their errors.
+  EXPECT_FALSE(s->decisions[kDeltaPhi].applied);
+  EXPECT_NE(s->decisions[kDeltaPhi].reason.find("not determined"), std::string::npos);
+  EXPECT_EQ(s->parameters.delta_phi_deg, 0.0);
+  const auto u = Uncertainty(*s);
+  const auto x = ToArray(s->parameters);
+  const double truth[] = {f.truth.biases.dtheta_deg, f.truth.biases.dphi_deg,
+                          f.truth.biases.dgamma_deg, f.truth.biases.zeta, f.truth.biases.dt_s};
+  for (int k : {kDeltaTheta, kDeltaGamma, kDeltaT}) {
+    EXPECT_TRUE(s->decisions[k].applied) << k;
+    EXPECT_GT((*s->sigma)[k], 0.0) << k;
+    EXPECT_LE(std::abs(x[k] - truth[k]), 2.0 * u[k]) << k;
+  }
 }
 
 TEST(BiasCorrection, PaperLiteralOrderIsRunAndRecorded) {
@@ -93,7 +105,11 @@ TEST(BiasCorrection, PaperLiteralOrderIsRunAndRecorded) {
   auto s = EstimateBiases(f.config, f.aligned, f.calibration, o);
   ASSERT_TRUE(s) << s.error().ToString();
   Print("paper order", *s, bias_test::WindRmse(f, s->parameters));
-  EXPECT_EQ(s->stages.size(), 6u);
+  // Two rounds of three stages, then the significance gate's literal rounds without what the
+  // segment does not determine.
+  ASSERT_GE(s->stages.size(), 6u);
+  EXPECT_EQ(s->stages[0].name, "dt");
+  EXPECT_EQ(s->stages[1].name, "dtheta");
 }
 
 TEST(BiasCorrection, BadSegmentsAndOptionsAreErrors) {

@@ -231,7 +231,9 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.uncertainty = bias::Uncertainty(*s);
     const sim::BiasOptions& t = options.biases;
     out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
-    out.applied.fill(true);
+    for (int k = 0; k < bias::kParameters; ++k) {
+      out.applied[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].applied;
+    }
     out.correction_warnings = s->warnings;
   }
   out.ok = true;

@@ -39,7 +39,12 @@ struct CaseSettings {
   // the correction to find) instead of the alignment.
   bool true_probe_offset = false;
   bool correct = false;  // run flight correct (staged) too
-  bias::BiasCorrectionOptions correction;
+  bias::BiasCorrectionOptions correction = DefaultCorrection();
+  static bias::BiasCorrectionOptions DefaultCorrection() {
+    bias::BiasCorrectionOptions o;
+    o.spread_parts = 3;  // as `flight correct` runs by default
+    return o;
+  }
 };
 
 // The simulation options of a case (realistic defaults of issue 24, drawn from the seed).

@@ -117,8 +117,8 @@ void DrawAltitudeProfiles(PlotView* plot, const calibration::FlightAnalysis& a) 
 }
 
 QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a) {
-  QList<QStringList> rows{
-      {QObject::tr("parameter"), QObject::tr("estimate"), QObject::tr("uncertainty (1 sigma)")}};
+  QList<QStringList> rows{{QObject::tr("parameter"), QObject::tr("applied"),
+                           QObject::tr("uncertainty (1 sigma)"), QObject::tr("decision")}};
   if (!a.correction) return rows;
   const auto& p = a.correction->parameters;
   const auto u = bias::Uncertainty(*a.correction);
@@ -129,7 +129,16 @@ QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a) {
                          "delta t (probe lag, s)"};
   const int digits[] = {3, 3, 3, 4, 3};
   for (int k = 0; k < 5; ++k) {
-    rows.push_back({QObject::tr(names[k]), Num(values[k], digits[k]), Num(u[k], digits[k] + 1)});
+    // Issue 24: a bias the segment does not determine stays at its null value, and says why
+    // (the reason's first clause; the whole of it is in flight correct --json).
+    const bias::ParameterDecision& d = a.correction->decisions[static_cast<std::size_t>(k)];
+    QString decision = QObject::tr("applied");
+    if (!d.applied) {
+      const std::string why = d.reason.substr(0, d.reason.find(" ("));
+      decision = QString::fromStdString(why);
+    }
+    rows.push_back(
+        {QObject::tr(names[k]), Num(values[k], digits[k]), Num(u[k], digits[k] + 1), decision});
   }
   return rows;
 }

@@ -39,16 +39,17 @@ std::unique_ptr<ReportWriter> BuildFlightReport(const calibration::FlightAnalysi
                         Str(a.calibration.source), Str(a.config.source.string())));
   r->heading(QStringLiteral("Time alignment"));
   QList<QStringList> offsets{{QStringLiteral("stream"), QStringLiteral("method"),
-                              QStringLiteral("offset (s)"), QStringLiteral("peak r"),
-                              QStringLiteral("signals")}};
+                              QStringLiteral("offset (s)"), QStringLiteral("1 sigma (ms)"),
+                              QStringLiteral("drift (ppm)"), QStringLiteral("signals")}};
   for (const auto& o : a.aligned.offsets) {
     const bool utc = std::abs(o.offset_s) > 1e6;  // to Unix time: printed as such
     offsets.push_back({Str(o.stream), Str(o.method),
                        utc ? QString::number(o.offset_s, 'f', 3) : Num(o.offset_s, 4),
-                       o.method == "correlate" ? Num(o.peak_correlation, 3) : QStringLiteral("-"),
-                       Str(o.signals)});
+                       Num(1e3 * o.uncertainty_s, 2), Num(o.drift_ppm, 1), Str(o.signals)});
   }
-  r->table(offsets, {0.12, 0.11, 0.2, 0.08, 0.49});
+  r->table(offsets, {0.1, 0.09, 0.16, 0.09, 0.09, 0.47});
+  for (const std::string& w : a.aligned.warnings)
+    r->paragraph(QStringLiteral("Warning: ") + Str(w));
 
   if (a.correction) {
     const auto& c = *a.correction;
@@ -57,7 +58,7 @@ std::unique_ptr<ReportWriter> BuildFlightReport(const calibration::FlightAnalysi
                                 "measured + delta; Q = zeta Q_m; U_m(t) = U_m(t_m + dt).")
                      .arg(Str(c.method), Str(c.objective), Num(c.segment.t0_s, 0),
                           Num(c.segment.t1_s, 0), Str(c.segment.reason)));
-    r->table(BiasTableRows(a), {0.5, 0.25, 0.25});
+    r->table(BiasTableRows(a), {0.36, 0.16, 0.18, 0.3});
     QString evidence = QStringLiteral("Objective %1 -> %2; mean vertical wind %3 -> %4 m/s.")
                            .arg(Num(c.objective_before, 4), Num(c.objective_after, 4),
                                 Num(c.mean_w_before, 3), Num(c.mean_w_after, 3));

@@ -10,6 +10,7 @@ target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/evidence.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segment.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/comparison.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/decisions.cpp
 )
 # nlopt.hpp wraps the C library inline; NLopt stays out of the public headers.
 find_package(NLopt REQUIRED)

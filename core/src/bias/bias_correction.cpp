@@ -110,11 +110,13 @@ void MeasureOrbitPeak(const BiasProblem& problem, const Vector5& x, BiasCorrecti
   out.orbit_peak = *drop;
 }
 
-// The correction on one segment; the orbit peak and the covariance at the result.
+// The correction on one segment; the significance gate (with extra_sigma, the spread over
+// disjoint parts, when known), the orbit peak and the covariance at the result.
 Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
                                            const flight::AlignedFlight& aligned,
                                            const ProbeCalibration& calibration,
                                            const BiasCorrectionOptions& o,
+                                           const std::optional<Vector5>& extra_sigma,
                                            const ProgressCallback& progress) {
   const auto t_start = std::chrono::steady_clock::now();
   auto segment = ChooseSegment(aligned, o);
@@ -175,30 +177,28 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
   const auto cancelled = [] {
     return MakeError(ErrorCode::kCancelled, "bias correction cancelled");
   };
+  detail::Mask5 all;
+  all.fill(true);
   if (o.method == BiasMethod::kPaperLiteral) {
-    for (int round = 0; round < 2; ++round) {
-      if (!report(0.5 * round, "bias correction (paper order)")) return cancelled();
-      out.stages.push_back(detail::Minimise(eval, kind, {kDeltaT}, x, bounds, "dt", out.warnings));
-      out.stages.push_back(detail::Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds,
-                                            "dtheta", out.warnings));
-      out.stages.push_back(detail::Minimise(eval, kind, {kZeta, kDeltaPhi, kDeltaGamma}, x, bounds,
-                                            "zeta, dphi, dgamma", out.warnings));
-    }
+    if (!report(0.0, "bias correction (paper order)")) return cancelled();
+    detail::PaperRounds(eval, kind, x, bounds, all, out);
   } else {
     if (!report(0.0, "bias correction: dt scan")) return cancelled();
     out.stages.push_back(
         detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, true, out.warnings));
     if (o.method == BiasMethod::kJoint) {
-      // A start inside the basin: one staged round, then all five together.
-      out.stages.push_back(detail::Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds,
-                                            "dtheta", out.warnings));
-      out.stages.push_back(detail::Minimise(eval, kind, {kZeta, kDeltaPhi, kDeltaGamma}, x, bounds,
-                                            "zeta, dphi, dgamma", out.warnings));
-      out.stages.push_back(
-          detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, true, out.warnings));
+      // A start inside the basin: one staged round; then all the segment determines together
+      // (a parameter it does not determine held at its null value: no prior presented as an
+      // estimate).
+      detail::StagedRound(eval, kind, x, bounds, all, 1.0, true, out);
       out.warnings.clear();  // the joint solve decides what ends at a bound
+      detail::Mask5 free = all;
+      if (o.gate) {
+        if (auto ok = detail::HoldBlind(eval, x, free, out); !ok)
+          return std::unexpected(ok.error());
+      }
       if (!report(0.3, "bias correction: joint solve")) return cancelled();
-      if (auto ok = detail::SolveJoint(eval, x, bounds, out); !ok) {
+      if (auto ok = detail::SolveJoint(eval, x, bounds, free, out); !ok) {
         return std::unexpected(ok.error());
       }
     } else {
@@ -206,21 +206,18 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
       // first round's scan, with the angles and zeta corrected, covers the whole range again).
       for (int round = 0; round < o.rounds; ++round) {
         if (!report(0.1 + 0.9 * round / o.rounds, "bias correction")) return cancelled();
-        const double step = round == 0 ? 1.0 : 0.2;
-        out.stages.push_back(detail::Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds,
-                                              "dtheta", out.warnings, step));
-        out.stages.push_back(detail::Minimise(eval, kind, {kZeta, kDeltaPhi, kDeltaGamma}, x,
-                                              bounds, "zeta, dphi, dgamma", out.warnings, step));
-        out.stages.push_back(
-            detail::RefineDeltaT(eval, x, bounds, o.dt_scan_step_s, round == 0, out.warnings));
+        detail::StagedRound(eval, kind, x, bounds, all, round == 0 ? 1.0 : 0.2, round == 0, out);
       }
     }
   }
+  if (!report(0.9, "bias correction: significance")) return cancelled();
+  if (auto ok = detail::GateParameters(eval, kind, x, bounds, extra_sigma, out); !ok) {
+    return std::unexpected(ok.error());
+  }
+  x = ToArray(out.parameters);
   // Warnings of earlier rounds that later rounds moved away from are kept once each.
   std::sort(out.warnings.begin(), out.warnings.end());
   out.warnings.erase(std::unique(out.warnings.begin(), out.warnings.end()), out.warnings.end());
-  out.parameters = FromArray(x);
-  if (o.method != BiasMethod::kJoint) detail::CovarianceAt(eval, x, out);
   out.objective_after = eval(kind, x);
   out.mean_w_after = std::sqrt(eval(Kind::kMeanVertical, x));
   const double dt_cutoff = eval.dt_cutoff();
@@ -248,6 +245,13 @@ std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s) {
   }
   if (!(u[kDeltaT] >= s.dt_scan_sigma_s)) u[kDeltaT] = s.dt_scan_sigma_s;
   u[kDeltaT] = std::hypot(u[kDeltaT], s.dt_systematic_s);
+  // Not applied: what the data say of the bias that may remain, at most half its range.
+  static constexpr std::array<double, kParameters> kHalfRange = {10.0, 3.0, 10.0, 0.2, 5.0};
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    if (s.decisions[k].applied) continue;
+    const double d = s.decisions[k].sigma;
+    u[k] = std::isfinite(d) ? std::min(d, kHalfRange[k]) : kHalfRange[k];
+  }
   return u;
 }
 
@@ -264,52 +268,69 @@ Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
       return ReportProgress(progress, from + share * f, what);
     });
   };
-  auto out = EstimateOnce(config, aligned, calibration, o, scaled(0.0));
-  if (!out || parts == 0) {
-    if (out) ReportProgress(progress, 1.0, "bias correction done");
-    return out;
-  }
-  // The spread over disjoint parts of the same segment.
-  const double t0 = out->segment.t0_s, length = (out->segment.t1_s - t0) / parts;
-  if (length < o.min_segment_s) {
-    out->notes.push_back(
-        Format("no segment spread: %.0f parts of %.0f s are shorter than "
-               "min_segment_s",
-               static_cast<double>(parts), length));
-    return out;
-  }
-  BiasCorrectionOptions po = o;
-  po.spread_parts = 0;
-  std::array<double, kParameters> sum{}, sum2{};
-  for (int k = 0; k < parts; ++k) {
-    po.segment_s = std::array<double, 2>{t0 + k * length, t0 + (k + 1) * length};
-    auto part = EstimateOnce(config, aligned, calibration, po, scaled(share * (k + 1)));
-    if (!part) {
-      if (part.error().code == ErrorCode::kCancelled) return std::unexpected(part.error());
-      out->notes.push_back(Format("no segment spread: part %.0f-%.0f s failed: ",
-                                  (*po.segment_s)[0], (*po.segment_s)[1]) +
-                           part.error().message);
-      out->part_parameters.clear();
-      return out;
+  // The spread over disjoint parts first (each part corrected with every parameter free), so
+  // the significance gate of the whole segment can weigh it.
+  std::vector<BiasParameters> part_parameters;
+  std::optional<Vector5> spread;
+  std::vector<std::string> notes;
+  int part_iterations = 0;
+  double part_seconds = 0.0;
+  if (parts > 0) {
+    auto segment = ChooseSegment(aligned, o);
+    if (!segment) return std::unexpected(segment.error());
+    const double rate = aligned.output_rate_hz;
+    const double t0 = static_cast<double>(segment->begin) / rate;
+    const double length = (static_cast<double>(segment->end) / rate - t0) / parts;
+    if (length < o.min_segment_s) {
+      notes.push_back(
+          Format("no segment spread: %.0f parts of %.0f s are shorter than "
+                 "min_segment_s",
+                 static_cast<double>(parts), length));
+    } else {
+      BiasCorrectionOptions po = o;
+      po.spread_parts = 0;
+      po.gate = false;
+      std::array<double, kParameters> sum{}, sum2{};
+      for (int k = 0; k < parts; ++k) {
+        po.segment_s = std::array<double, 2>{t0 + k * length, t0 + (k + 1) * length};
+        auto part = EstimateOnce(config, aligned, calibration, po, std::nullopt, scaled(share * k));
+        if (!part) {
+          if (part.error().code == ErrorCode::kCancelled) return std::unexpected(part.error());
+          notes.push_back(Format("no segment spread: part %.0f-%.0f s failed: ", (*po.segment_s)[0],
+                                 (*po.segment_s)[1]) +
+                          part.error().message);
+          part_parameters.clear();
+          break;
+        }
+        part_parameters.push_back(part->parameters);
+        const auto v = ToArray(part->parameters);
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          sum[i] += v[i];
+          sum2[i] += v[i] * v[i];
+        }
+        part_iterations += part->iterations;
+        part_seconds += part->elapsed_s;
+      }
+      if (static_cast<int>(part_parameters.size()) == parts) {
+        Vector5 sd{};
+        for (std::size_t i = 0; i < sd.size(); ++i) {
+          const double mean = sum[i] / parts;
+          const double var = std::max(0.0, (sum2[i] - parts * mean * mean) / (parts - 1));
+          sd[i] = std::sqrt(var / parts);
+        }
+        spread = sd;
+        notes.push_back(Format("sigma_segments: the spread of %.0f disjoint parts of %.0f s",
+                               static_cast<double>(parts), length));
+      }
     }
-    out->part_parameters.push_back(part->parameters);
-    const auto v = ToArray(part->parameters);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      sum[i] += v[i];
-      sum2[i] += v[i] * v[i];
-    }
-    out->iterations += part->iterations;
-    out->elapsed_s += part->elapsed_s;
   }
-  std::array<double, kParameters> sd{};
-  for (std::size_t i = 0; i < sd.size(); ++i) {
-    const double mean = sum[i] / parts;
-    const double var = std::max(0.0, (sum2[i] - parts * mean * mean) / (parts - 1));
-    sd[i] = std::sqrt(var / parts);
-  }
-  out->sigma_segments = sd;
-  out->notes.push_back(Format("sigma_segments: the spread of %.0f disjoint parts of %.0f s",
-                              static_cast<double>(parts), length));
+  auto out = EstimateOnce(config, aligned, calibration, o, spread, scaled(share * parts));
+  if (!out) return out;
+  out->part_parameters = std::move(part_parameters);
+  out->sigma_segments = spread;
+  out->iterations += part_iterations;
+  out->elapsed_s += part_seconds;
+  out->notes.insert(out->notes.end(), notes.begin(), notes.end());
   ReportProgress(progress, 1.0, "bias correction done");
   return out;
 }

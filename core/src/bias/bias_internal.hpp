@@ -2,7 +2,9 @@
 // counts objective evaluations, and NLopt's bounded Nelder-Mead over a subset of the biases.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -13,6 +15,8 @@
 namespace probecal::bias::detail {
 
 using Vector5 = std::array<double, kParameters>;
+using Mask5 = std::array<bool, kParameters>;
+using Matrix5 = Eigen::Matrix<double, kParameters, kParameters>;
 
 enum class Kind { kConditioned, kVariance, kMeanVertical, kHighPass };
 const char* Describe(Kind k);
@@ -43,6 +47,9 @@ class Evaluator {
   // The filters whose whole-range dt scan had a clear minimum (later scans near it use these).
   void set_dt_filters(std::vector<double> cutoffs) { dt_filters_ = std::move(cutoffs); }
   [[nodiscard]] const std::vector<double>& dt_filters() const { return dt_filters_; }
+  // The dt of every filter whose whole-range scan had a minimum (the joint solve's starts).
+  void set_dt_candidates(std::vector<double> dts) { dt_candidates_ = std::move(dts); }
+  [[nodiscard]] const std::vector<double>& dt_candidates() const { return dt_candidates_; }
   [[nodiscard]] const Conditioning& conditioning() const { return conditioning_; }  // of coarse()
   [[nodiscard]] const BiasProblem& full() const { return full_; }
   [[nodiscard]] const BiasProblem& coarse() const { return coarse_; }
@@ -69,7 +76,7 @@ class Evaluator {
   double dt_cutoff_hz_ = 1.0;
   double dt_systematic_s_ = 0.0;
   double dt_scan_sigma_s_ = 0.0;
-  std::vector<double> dt_filters_;
+  std::vector<double> dt_filters_, dt_candidates_;
   double fast_dt_ = 0.0;
   bool fast_scanned_ = false;
 };
@@ -98,12 +105,52 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
 
 const char* ParameterName(int k);
 
-// The joint least-squares solve from x (joint.cpp); fills the covariance, sigma, a stage and
-// warnings of `out`.
-Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrectionSummary& out);
+// The joint least-squares solve from x over the free parameters (the others held where x has
+// them), from several dt starts (joint.cpp); fills a stage and warnings of `out`.
+Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, const Mask5& free,
+                  BiasCorrectionSummary& out);
 
-// The covariance and sigma of `out` from the joint least squares' Gauss-Newton Hessian at x
-// (any method's solution), weighted by the noise of its residuals there.
-void CovarianceAt(Evaluator& eval, const Vector5& x, BiasCorrectionSummary& out);
+// J^T J of the joint least squares at x (any method's solution), the residuals weighted by their
+// noise there: the information the segment holds about each bias.
+Matrix5 InformationAt(Evaluator& eval, const Vector5& x);
+
+// The covariance of the free parameters from the information (the free block inverted on the
+// subspace the data see): a parameter that leans on a direction the data do not see has an
+// infinite sigma; a fixed one has 0.
+struct CovarianceOfFree {
+  Matrix5 covariance;
+  std::array<double, kParameters> sigma{};
+  // Each parameter's share of the directions the data do not see (sum of its squared components
+  // in them): the one leaning most on them is the first to hold.
+  std::array<double, kParameters> blind{};
+};
+CovarianceOfFree CovarianceFrom(const Matrix5& information, const Mask5& free);
+
+// The covariance and sigma of `out` at x for the free parameters.
+void CovarianceAt(Evaluator& eval, const Vector5& x, const Mask5& free, BiasCorrectionSummary& out);
+
+// One staged round over the free parameters: dtheta on |<W>|, (zeta, dphi, dgamma) on the chosen
+// objective, dt by RefineDeltaT (the whole range when whole_range); `step` scales the first
+// Nelder-Mead steps.
+void StagedRound(Evaluator& eval, Kind kind, Vector5& x, const Bounds& bounds, const Mask5& free,
+                 double step, bool whole_range, BiasCorrectionSummary& out);
+
+// The paper's literal order over the free parameters, twice: dt on the chosen objective, dtheta
+// on |<W>|, (zeta, dphi, dgamma) on the chosen objective.
+void PaperRounds(Evaluator& eval, Kind kind, Vector5& x, const Bounds& bounds, const Mask5& free,
+                 BiasCorrectionSummary& out);
+
+// Holds, one at a time, the free parameter leaning most on what the information at x does not
+// see, at its null value (decision: not determined), until every free one is seen.
+Status HoldBlind(Evaluator& eval, Vector5& x, Mask5& free, BiasCorrectionSummary& out);
+
+// The significance gate (decisions.cpp): decides, parameter by parameter, whether the segment
+// determines it (identifiable, away from its bounds, significant against its uncertainty) and
+// re-estimates the ones kept with the others held at their null values, until every kept one
+// passes. `extra_sigma`: uncertainties from elsewhere (the spread over disjoint parts) that the
+// decisions take into account. Fills out.parameters, decisions, sigma and covariance.
+Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bounds,
+                      const std::optional<std::array<double, kParameters>>& extra_sigma,
+                      BiasCorrectionSummary& out);
 
 }  // namespace probecal::bias::detail

@@ -245,9 +245,13 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
     }
   }
   if (whole_range) {
-    std::vector<double> cutoffs;
-    for (const Candidate& c : found) cutoffs.push_back(c.cutoff);
+    std::vector<double> cutoffs, dts;
+    for (const Candidate& c : found) {
+      cutoffs.push_back(c.cutoff);
+      dts.push_back(std::clamp(c.dt, lo, hi));
+    }
     eval.set_dt_filters(std::move(cutoffs));
+    eval.set_dt_candidates(std::move(dts));
   }
   eval.set_dt_systematic(systematic);
   eval.set_dt_scan_sigma(best_sigma);

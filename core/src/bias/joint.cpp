@@ -1,15 +1,18 @@
-// The joint method (bias_correction.hpp): one weighted least-squares problem in Ceres over all
-// five biases. Residuals, each divided by its noise so the covariance (J^T J)^-1 means something:
+// The joint method (bias_correction.hpp): one weighted least-squares problem in Ceres over the
+// free biases. Residuals, each divided by its noise so the covariance (J^T J)^-1 means something:
 //   the high-passed horizontal wind at every other sample, a function of dt alone (the other
 //     biases frozen at the start of each weighting pass; noise: its rms, inflated by its lag-one
 //     correlation), the mean vertical wind (dtheta; noise from batch means over 10 s),
 //   the conditioned differences of Eqs. 12-13 (zeta, dphi, dgamma; batch means per side),
-//     or for Eq. 15 the horizontal wind about its mean at every 20th sample,
-//   and a weak prior on dphi (0 +- half its bound), which the means barely see on an orbit.
-// Every residual is a linear filter of the wind, so the Jacobian is the same filter applied to
-// BiasProblem's exact derivatives. Weights are set at the starting point and once more at the
-// first solution; the covariance comes from ceres::Covariance (dense SVD, rank-safe).
+//     or for Eq. 15 the horizontal wind about its mean at every 20th sample.
+// No prior: a parameter the segment does not determine (dphi on an orbit acts on the horizontal
+// means almost exactly like dgamma * alpha) is held at its null value by the caller, not tied to
+// a prior whose sigma would then be reported as if it were an estimate (issue 24). Every residual
+// is a linear filter of the wind, so the Jacobian is the same filter applied to BiasProblem's
+// exact derivatives. The solve starts from the staged answer and from the dt of every filter
+// whose scan had a minimum, with one weighting, and is reweighted once at the best.
 #include <ceres/ceres.h>
+#include <ceres/manifold.h>
 
 #include <cmath>
 #include <limits>
@@ -65,7 +68,7 @@ class JointCost final : public ceres::CostFunction {
       for (std::size_t j = 0; j < eval.coarse().size(); j += stride) var_rows_.push_back(j);
     }
     set_num_residuals(
-        static_cast<int>(2 * hp_rows_.size() + 2 + (conditioned_ ? 2 : 2 * var_rows_.size())));
+        static_cast<int>(2 * hp_rows_.size() + 1 + (conditioned_ ? 2 : 2 * var_rows_.size())));
     mutable_parameter_block_sizes()->push_back(kParameters);
   }
 
@@ -108,10 +111,6 @@ class JointCost final : public ceres::CostFunction {
         put(ok ? r : 0.0, d);
       }
     }
-    // Roll: a weak prior (0 +- half its bound). On an orbit dphi acts on the horizontal means
-    // almost exactly like dgamma * alpha, so the means alone leave it free.
-    for (int k = 0; k < kParameters; ++k) d[k] = k == kDeltaPhi ? 1.0 / prior_phi_ : 0.0;
-    put(x[kDeltaPhi] / prior_phi_, d);
     eval_.Count();
     if (!eval_.coarse().Evaluate(FromArray(x), wind_, jac)) return false;
     // Mean vertical wind.
@@ -191,7 +190,6 @@ class JointCost final : public ceres::CostFunction {
   bool conditioned_;
   Weights w_;
   Vector5 frozen_;
-  double prior_phi_ = 0.5 * eval_.options().max_phi_deg;
   double rate_ = 200.0, cutoff_ = 1.0;
   std::size_t window_ = 3;
   std::vector<std::size_t> hp_rows_, var_rows_;
@@ -246,45 +244,83 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
   return out;
 }
 
-// The covariance of the weighted least squares at `parameters` (Gauss-Newton, (J^T J)^-1).
-void ComputeCovariance(ceres::Problem& problem, double* parameters, const char* who,
-                       BiasCorrectionSummary& out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  co.min_reciprocal_condition_number = 1e-14;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{parameters, parameters}};
-  if (!covariance.Compute(blocks, &problem)) {
-    out.warnings.push_back(std::string(who) +
-                           ": the covariance could not be computed (rank-deficient)");
-    return;
-  }
-  double c[kParameters * kParameters];
-  covariance.GetCovarianceBlock(parameters, parameters, c);
-  std::array<double, kParameters> sigma{};
-  for (int a = 0; a < kParameters; ++a) {
-    for (int b = 0; b < kParameters; ++b) {
-      out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
-          c[a * kParameters + b];
-    }
-    sigma[static_cast<std::size_t>(a)] = std::sqrt(std::max(0.0, c[a * kParameters + a]));
-  }
-  out.sigma = sigma;
-}
-
 }  // namespace
 
-void CovarianceAt(Evaluator& eval, const Vector5& x, BiasCorrectionSummary& out) {
+Matrix5 InformationAt(Evaluator& eval, const Vector5& x) {
   const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
-  std::array<double, kParameters> y = x;
-  ceres::Problem problem;
-  problem.AddResidualBlock(new JointCost(eval, conditioned, NoiseWeights(eval, y, conditioned), y),
-                           nullptr, y.data());
-  ComputeCovariance(problem, y.data(), "covariance", out);
+  const JointCost cost(eval, conditioned, NoiseWeights(eval, x, conditioned), x);
+  const int m = cost.num_residuals();
+  std::vector<double> residuals(static_cast<std::size_t>(m));
+  std::vector<double> jacobian(static_cast<std::size_t>(m) * kParameters);
+  const double* parameters[] = {x.data()};
+  double* jacobians[] = {jacobian.data()};
+  Matrix5 info = Matrix5::Zero();
+  if (!cost.Evaluate(parameters, residuals.data(), jacobians)) return info;
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kParameters, Eigen::RowMajor>> j(
+      jacobian.data(), m, kParameters);
+  return j.transpose() * j;
 }
 
-Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrectionSummary& out) {
+CovarianceOfFree CovarianceFrom(const Matrix5& info, const Mask5& free) {
+  CovarianceOfFree out;
+  out.covariance.setZero();
+  out.sigma.fill(0.0);
+  std::vector<int> index;
+  for (int k = 0; k < kParameters; ++k) {
+    if (free[static_cast<std::size_t>(k)]) index.push_back(k);
+  }
+  const auto n = static_cast<Eigen::Index>(index.size());
+  if (n == 0) return out;
+  Eigen::MatrixXd block(n, n);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    for (Eigen::Index b = 0; b < n; ++b) block(a, b) = info(index[a], index[b]);
+  }
+  // Eigen-decomposition of the scaled block: directions whose information is below 1e-10 of the
+  // largest are not seen by the data; a parameter that leans on them has no finite variance.
+  Eigen::VectorXd scale = block.diagonal().cwiseAbs().cwiseSqrt();
+  for (Eigen::Index a = 0; a < n; ++a) {
+    if (!(scale(a) > 0.0)) scale(a) = 1.0;
+  }
+  const Eigen::MatrixXd scaled =
+      scale.asDiagonal().inverse() * block * scale.asDiagonal().inverse();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  const double top = lambda.maxCoeff();
+  Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
+  std::vector<double> blind(static_cast<std::size_t>(n), 0.0);
+  for (Eigen::Index e = 0; e < n; ++e) {
+    const Eigen::VectorXd v = eig.eigenvectors().col(e);
+    if (lambda(e) > 1e-10 * top && top > 0.0) {
+      inverse += v * v.transpose() / lambda(e);
+    } else {
+      for (Eigen::Index a = 0; a < n; ++a) blind[static_cast<std::size_t>(a)] += v(a) * v(a);
+    }
+  }
+  const Eigen::MatrixXd cov = scale.asDiagonal().inverse() * inverse * scale.asDiagonal().inverse();
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const auto k = static_cast<std::size_t>(index[a]);
+    for (Eigen::Index b = 0; b < n; ++b) out.covariance(index[a], index[b]) = cov(a, b);
+    const double b2 = blind[static_cast<std::size_t>(a)];
+    out.blind[k] = b2;
+    out.sigma[k] =
+        b2 > 1e-6 ? std::numeric_limits<double>::infinity() : std::sqrt(std::max(0.0, cov(a, a)));
+  }
+  return out;
+}
+
+void CovarianceAt(Evaluator& eval, const Vector5& x, const Mask5& free,
+                  BiasCorrectionSummary& out) {
+  const CovarianceOfFree c = CovarianceFrom(InformationAt(eval, x), free);
+  for (int a = 0; a < kParameters; ++a) {
+    for (int b = 0; b < kParameters; ++b) {
+      out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = c.covariance(a, b);
+    }
+  }
+  out.sigma = c.sigma;
+}
+
+Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, const Mask5& free,
+                  BiasCorrectionSummary& out) {
   const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
   StageReport stage;
   stage.name = "joint";
@@ -292,29 +328,67 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
                         ? "high-passed variance + <W> + Eqs. 12-13 (least squares, reweighted)"
                         : "high-passed variance + <W> + Eq. 15 (least squares, reweighted)";
   const int start = eval.evaluations();
-  std::array<double, kParameters> y = x;
-  ceres::Solver::Summary summary;
-  std::unique_ptr<ceres::Problem> problem;
-  for (int pass = 0; pass < 2; ++pass) {
-    const Weights weights = NoiseWeights(eval, y, conditioned);
-    problem = std::make_unique<ceres::Problem>();
-    problem->AddResidualBlock(new JointCost(eval, conditioned, weights, y), nullptr, y.data());
-    for (int k = 0; k < kParameters; ++k) {
-      problem->SetParameterLowerBound(y.data(), k, bounds.lower[static_cast<std::size_t>(k)]);
-      problem->SetParameterUpperBound(y.data(), k, bounds.upper[static_cast<std::size_t>(k)]);
+  std::vector<int> constant;
+  for (int k = 0; k < kParameters; ++k) {
+    if (!free[static_cast<std::size_t>(k)]) constant.push_back(k);
+  }
+  if (constant.size() == kParameters) return {};
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 200;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-10;
+  options.num_threads = 1;
+  const auto solve = [&](Vector5& y, const Weights& weights, ceres::Solver::Summary& summary) {
+    ceres::Problem problem;
+    problem.AddResidualBlock(new JointCost(eval, conditioned, weights, y), nullptr, y.data());
+    if (!constant.empty()) {
+      problem.SetManifold(y.data(), new ceres::SubsetManifold(kParameters, constant));
     }
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 50;
-    options.function_tolerance = 1e-12;
-    options.parameter_tolerance = 1e-10;
-    options.num_threads = 1;
-    ceres::Solve(options, problem.get(), &summary);
-    // Costs of different weightings do not compare: the stage reports the last weighting's.
-    stage.before = summary.initial_cost;
-    if (!summary.IsSolutionUsable()) {
-      return MakeError(ErrorCode::kNumerical,
-                       "bias (joint): Ceres found no usable solution: " + summary.message);
+    for (int k = 0; k < kParameters; ++k) {
+      problem.SetParameterLowerBound(y.data(), k, bounds.lower[static_cast<std::size_t>(k)]);
+      problem.SetParameterUpperBound(y.data(), k, bounds.upper[static_cast<std::size_t>(k)]);
+    }
+    ceres::Solve(options, &problem, &summary);
+  };
+  // Several starts: the staged answer and the dt of every filter whose scan had a minimum (a
+  // wrong dt basin is the joint solve's failure); the same weights for all, the lowest cost wins.
+  const Weights first = NoiseWeights(eval, x, conditioned);
+  std::vector<double> starts = {x[kDeltaT]};
+  if (free[kDeltaT]) {
+    for (double dt : eval.dt_candidates()) {
+      bool near = false;
+      for (double s : starts) near = near || std::abs(s - dt) < 0.02;
+      if (!near) starts.push_back(dt);
+    }
+  }
+  Vector5 best = x;
+  double best_cost = std::numeric_limits<double>::infinity();
+  ceres::Solver::Summary summary;
+  for (double dt : starts) {
+    Vector5 y = x;
+    y[kDeltaT] = std::clamp(dt, bounds.lower[kDeltaT], bounds.upper[kDeltaT]);
+    ceres::Solver::Summary s;
+    solve(y, first, s);
+    if (s.IsSolutionUsable() && s.final_cost < best_cost) {
+      best_cost = s.final_cost;
+      best = y;
+      summary = s;
+    }
+  }
+  if (!std::isfinite(best_cost)) {
+    return MakeError(ErrorCode::kNumerical,
+                     "bias (joint): Ceres found no usable solution: " + summary.message);
+  }
+  // Once more with the noise weighed at the solution.
+  stage.before = summary.initial_cost;
+  {
+    Vector5 y = best;
+    ceres::Solver::Summary s;
+    solve(y, NoiseWeights(eval, best, conditioned), s);
+    if (s.IsSolutionUsable()) {
+      best = y;
+      summary = s;
     }
   }
   stage.after = summary.final_cost;
@@ -323,14 +397,14 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, BiasCorrect
   }
   for (int k = 0; k < kParameters; ++k) {
     const auto i = static_cast<std::size_t>(k);
+    if (!free[i]) continue;
     const double margin = 1e-3 * (bounds.upper[i] - bounds.lower[i]);
-    if (y[i] <= bounds.lower[i] + margin || y[i] >= bounds.upper[i] - margin) {
+    if (best[i] <= bounds.lower[i] + margin || best[i] >= bounds.upper[i] - margin) {
       out.warnings.push_back(std::string("joint: ") + ParameterName(k) + " ended at its bound (" +
-                             std::to_string(y[i]) + ")");
+                             std::to_string(best[i]) + ")");
     }
   }
-  ComputeCovariance(*problem, y.data(), "joint", out);
-  x = y;
+  x = best;
   stage.evaluations = eval.evaluations() - start;
   out.stages.push_back(stage);
   return {};

@@ -1,5 +1,5 @@
-// The evaluator and NLopt's bounded Nelder-Mead (bias_internal.hpp); the dt stage is in
-// dt_stage.cpp.
+// The evaluator, NLopt's bounded Nelder-Mead and the staged round (bias_internal.hpp); the dt
+// stage is in dt_stage.cpp.
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -188,6 +188,49 @@ bool Evaluator::FilteredVariances(const BiasProblem& problem, const Vector5& x,
     }
   }
   return true;
+}
+
+void StagedRound(Evaluator& eval, Kind kind, Vector5& x, const Bounds& bounds, const Mask5& free,
+                 double step, bool whole_range, BiasCorrectionSummary& out) {
+  if (free[kDeltaTheta]) {
+    out.stages.push_back(Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds, "dtheta",
+                                  out.warnings, step));
+  }
+  std::vector<int> horizontal;
+  for (int k : {kZeta, kDeltaPhi, kDeltaGamma}) {
+    if (free[static_cast<std::size_t>(k)]) horizontal.push_back(k);
+  }
+  if (!horizontal.empty()) {
+    std::string name;
+    for (int k : horizontal) name += std::string(name.empty() ? "" : ", ") + ParameterName(k);
+    out.stages.push_back(Minimise(eval, kind, horizontal, x, bounds, name, out.warnings, step));
+  }
+  if (free[kDeltaT]) {
+    out.stages.push_back(
+        RefineDeltaT(eval, x, bounds, eval.options().dt_scan_step_s, whole_range, out.warnings));
+  }
+}
+
+void PaperRounds(Evaluator& eval, Kind kind, Vector5& x, const Bounds& bounds, const Mask5& free,
+                 BiasCorrectionSummary& out) {
+  std::vector<int> horizontal;
+  for (int k : {kZeta, kDeltaPhi, kDeltaGamma}) {
+    if (free[static_cast<std::size_t>(k)]) horizontal.push_back(k);
+  }
+  for (int round = 0; round < 2; ++round) {
+    if (free[kDeltaT]) {
+      out.stages.push_back(Minimise(eval, kind, {kDeltaT}, x, bounds, "dt", out.warnings));
+    }
+    if (free[kDeltaTheta]) {
+      out.stages.push_back(
+          Minimise(eval, Kind::kMeanVertical, {kDeltaTheta}, x, bounds, "dtheta", out.warnings));
+    }
+    if (!horizontal.empty()) {
+      std::string name;
+      for (int k : horizontal) name += std::string(name.empty() ? "" : ", ") + ParameterName(k);
+      out.stages.push_back(Minimise(eval, kind, horizontal, x, bounds, name, out.warnings));
+    }
+  }
 }
 
 }  // namespace probecal::bias::detail

@@ -16,9 +16,11 @@
 //                     residuals weighted by their noise (effective sample sizes from batch
 //                     means), with the covariance of Delta-epsilon
 // Bounds: angles +-10 deg (dphi +-3 deg by default: weakly identifiable on an orbit, it runs
-// away and drags dtheta), zeta 0.8-1.25, |dt| <= 5 s. A parameter that ends at a bound is a
-// warning, as are too few direction changes; a segment that is too short or NaN-ridden is an
-// error.
+// away and drags dtheta), zeta 0.8-1.25, |dt| <= 5 s. Too few direction changes are a warning;
+// a segment that is too short or NaN-ridden is an error.
+// A correction must never make a flight worse (issue 24): after the method, the significance
+// gate (BiasCorrectionOptions::gate) keeps only the biases the segment determines, re-estimates
+// them without the others, and reports the rest as not determined with the reason.
 #pragma once
 
 #include <array>
@@ -66,6 +68,18 @@ struct BiasCorrectionOptions {
   // > 1: the segment is also split into this many disjoint parts, each corrected on its own;
   // the spread of their results is a second uncertainty (sigma_segments). 0 or 1: off.
   int spread_parts = 0;
+  // The significance gate (issue 24): a bias is applied only where the segment determines it:
+  // its uncertainty at most max_sigma (identifiable from the segment's geometry), not at a
+  // bound, and at least min_significance uncertainties from its null value (0; zeta 1). The
+  // others stay at their null value and are named with the reason; the kept ones are
+  // re-estimated without them, and a kept one must also move the wind by min_effect_mps. false:
+  // every estimate is applied.
+  bool gate = true;
+  // A bias whose effect on the wind (its value times the rms of dW/d(bias) over the segment) is
+  // below this is not worth applying (m/s): a calibration's own angle errors leave such traces.
+  double min_effect_mps = 0.005;
+  double min_significance = 3.0;
+  std::array<double, kParameters> max_sigma = {1.0, 1.0, 1.0, 0.03, 0.2};  // deg, 1, s
 
   [[nodiscard]] Status Validate() const;
 };
@@ -84,8 +98,22 @@ struct SegmentReport {
   int direction_changes = 0;
 };
 
+// Whether a bias was applied, and why not.
+struct ParameterDecision {
+  bool applied = true;
+  std::string reason;  // empty when applied: "not determined by the segment (sigma 2.1 deg)", ...
+  // The first estimate, every parameter free, and its uncertainty and significance then.
+  double estimate = 0.0;
+  double sigma = std::numeric_limits<double>::quiet_NaN();
+  double significance = std::numeric_limits<double>::quiet_NaN();  // |estimate - null| / sigma
+};
+
 struct BiasCorrectionSummary {
+  // The biases applied: the determined ones re-estimated without the others, which stay at their
+  // null values (decisions say which and why); `estimated` has every parameter free.
   BiasParameters parameters;
+  BiasParameters estimated;
+  std::array<ParameterDecision, kParameters> decisions;
   // Standard deviations from the covariance of the joint least squares at the solution (every
   // method; the residuals weighted by their noise), and the covariance itself.
   std::optional<std::array<double, kParameters>> sigma;
@@ -118,6 +146,8 @@ struct BiasCorrectionSummary {
 
 // Each parameter's reported uncertainty: the larger of sigma and sigma_segments (NaN if neither),
 // for dt the largest of those and dt_scan_sigma_s, combined in quadrature with dt_systematic_s.
+// A parameter that was not applied has its first estimate's uncertainty (what the data say of
+// the bias that may remain), at most half its range.
 std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s);
 
 // The calibration segment: options.segment_s, or the longest stretch of steady ground speed
