@@ -7,7 +7,7 @@
 //   probecal_flight_chain_study [--scenarios laminar-orbit,turbulent-orbit,...] [--seeds N]
 //       [--first-seed K] [--lags 0,0.1,0.3,0.5] [--ins-gps on,off] [--noise on,off]
 //       [--biases none,paper000,table1] [--correct [--method staged|joint|paper] [--spread N]
-//       [--no-gate]] [--true-probe-offset] [--duration S] [--threads N] [--csv FILE]
+//       [--no-gate]] [--profile] [--true-probe-offset] [--duration S] [--threads N] [--csv FILE]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   std::vector<bool> gps = {true, false}, noise = {true};
   std::vector<Biases> biases = {Biases::kNone};
   int seeds = 10, first_seed = 1, threads = 2;
-  bool correct = false, true_probe = false, gate = true;
+  bool correct = false, true_probe = false, gate = true, profile = false;
   probecal::bias::BiasMethod method = probecal::bias::BiasMethod::kStaged;
   int spread = 3;
   double duration = 0.0;
@@ -121,6 +121,8 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--correct") {
       correct = true;
+    } else if (a == "--profile") {
+      profile = true;
     } else if (a == "--method") {
       const std::string m = value();
       auto parsed = probecal::bias::ParseBiasMethod(m);
@@ -159,6 +161,7 @@ int main(int argc, char** argv) {
               c.biases = b;
               c.duration_s = duration;
               c.correct = correct;
+              c.profile = profile;
               c.true_probe_offset = true_probe;
               c.correction.method = method;
               c.correction.spread_parts = spread;
@@ -205,6 +208,9 @@ int main(int argc, char** argv) {
       std::fprintf(f, ",change_rms,corr_rmse_e,corr_rmse_n,corr_rmse_u,correction_s");
       for (const char* n : kNames) std::fprintf(f, ",%s,%s_u,%s_true,%s_applied", n, n, n, n);
     }
+    if (profile) {
+      std::fprintf(f, ",levels,tke_err,stress_err,tke_err_corrected,stress_err_corrected");
+    }
     std::fprintf(f, ",error\n");
     for (const CaseResult& r : results) {
       const CaseSettings& c = r.settings;
@@ -230,6 +236,11 @@ int main(int argc, char** argv) {
                        r.applied[k] ? 1 : 0);
         }
       }
+      if (profile) {
+        std::fprintf(f, ",%d,%.4f,%.4f,%.4f,%.4f", r.levels, r.worst_tke_error,
+                     r.worst_stress_error, r.worst_tke_error_corrected,
+                     r.worst_stress_error_corrected);
+      }
       std::string e = r.error;
       std::replace(e.begin(), e.end(), ',', ';');
       std::replace(e.begin(), e.end(), '\n', ' ');
@@ -249,13 +260,16 @@ int main(int argc, char** argv) {
   std::printf(
       "| scenario | biases | lag s | INS GPS time | noise | ok | probe |err| median / max ms | "
       "probe <= 5 ms | probe in 2 sigma | tau median s | INS |err| max ms | INS in 2 sigma | "
-      "UTC |err| max ms | wind RMSE median / max m/s |%s\n",
-      correct ? " change RMS median / max m/s | corrected RMSE median / max m/s |" : "");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n",
-              correct ? "---|---|" : "");
+      "UTC |err| max ms | wind RMSE median / max m/s |%s%s\n",
+      correct ? " change RMS median / max m/s | change <= 0.01 | applied within 2 sigma of truth "
+                "| corrected RMSE median / max m/s |"
+              : "",
+      profile ? " k err max % | stress err max % |" : "");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s%s\n",
+              correct ? "---|---|---|---|" : "", profile ? "---|---|" : "");
   for (const auto& [key, rs] : groups) {
-    std::vector<double> pe, ie, ue, rmse, tau, change, corr;
-    int ok = 0, within5 = 0, pcover = 0, icover = 0;
+    std::vector<double> pe, ie, ue, rmse, tau, change, corr, tke, stress, tke_c, stress_c;
+    int ok = 0, within5 = 0, pcover = 0, icover = 0, small_change = 0, covered = 0;
     for (const CaseResult* r : rs) {
       if (!r->ok) continue;
       ++ok;
@@ -268,7 +282,19 @@ int main(int argc, char** argv) {
       icover += std::abs(r->ins.error_s) <= 2.0 * r->ins.uncertainty_s;
       rmse.push_back(std::max({r->wind_rmse[0], r->wind_rmse[1], r->wind_rmse[2]}));
       change.push_back(r->correction_change_rms);
+      small_change += r->correction_change_rms <= 0.01;
+      bool all_covered = true;
+      for (int k = 0; k < probecal::bias::kParameters; ++k) {
+        if (!r->applied[k]) continue;
+        all_covered =
+            all_covered && std::abs(r->estimate[k] - r->truth[k]) <= 2.0 * r->uncertainty[k];
+      }
+      covered += all_covered;
       corr.push_back(std::max({r->corrected_rmse[0], r->corrected_rmse[1], r->corrected_rmse[2]}));
+      tke.push_back(100.0 * r->worst_tke_error);
+      stress.push_back(100.0 * r->worst_stress_error);
+      tke_c.push_back(100.0 * r->worst_tke_error_corrected);
+      stress_c.push_back(100.0 * r->worst_stress_error_corrected);
     }
     const auto& [scenario, b, lag, g, n] = key;
     std::printf(
@@ -278,8 +304,16 @@ int main(int argc, char** argv) {
         Median(pe), Max(pe), within5, ok, pcover, ok, Median(tau), Max(ie), icover, ok, Max(ue),
         Median(rmse), Max(rmse));
     if (correct) {
-      std::printf(" %.4f / %.4f | %.4f / %.4f |", Median(change), Max(change), Median(corr),
-                  Max(corr));
+      std::printf(" %.4f / %.4f | %d/%d | %d/%d | %.4f / %.4f |", Median(change), Max(change),
+                  small_change, ok, covered, ok, Median(corr), Max(corr));
+    }
+    if (profile) {
+      if (correct) {
+        std::printf(" %.1f (corrected %.1f) | %.1f (corrected %.1f) |", Max(tke), Max(tke_c),
+                    Max(stress), Max(stress_c));
+      } else {
+        std::printf(" %.1f | %.1f |", Max(tke), Max(stress));
+      }
     }
     std::printf("\n");
   }

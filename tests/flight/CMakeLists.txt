@@ -26,3 +26,9 @@ add_library(probecal_flight_study STATIC flight_study.cpp)
 target_include_directories(probecal_flight_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(probecal_flight_study PUBLIC probecal::calibration probecal::core)
 probecal_target_defaults(probecal_flight_study)
+
+# Issue 24 on a few seeds (the study command runs many).
+probecal_add_gtest(probecal_flight_chain_tests
+  SOURCES
+    flight_chain_test.cpp
+  LIBS probecal_flight_study)

@@ -11,6 +11,9 @@
 #include "probecal/calibration/synthetic_flight_files.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/truth_check.hpp"
+#include "probecal/core/profile/level_statistics.hpp"
+#include "probecal/core/profile/levels.hpp"
+#include "probecal/core/signal/resample.hpp"
 #include "probecal/core/sim/synthetic_flight.hpp"
 
 namespace probecal::study {
@@ -38,6 +41,39 @@ sim::TurbulenceOptions Turbulence() {
 }
 
 std::atomic<int> g_case_counter{0};
+
+// The worst relative TKE error and stress error (over the largest true stress) of the loiter
+// levels of `wind` against the truth over the same samples.
+void ProfileErrors(const flight::WindSeries& wind, const flight::AlignedFlight& aligned,
+                   const sim::FlightTruth& truth, int& levels, double& tke, double& stress) {
+  levels = 0;
+  tke = stress = 0.0;
+  auto found = profile::FindLevels(aligned.time_s, aligned.alt_m);
+  if (!found) return;
+  signal::ResampleOptions ro;
+  ro.max_gap_s = 1.0;
+  auto te = signal::ResampleCubic(truth.time_unix_s, truth.wind_east, wind.time_unix_s, ro);
+  auto tn = signal::ResampleCubic(truth.time_unix_s, truth.wind_north, wind.time_unix_s, ro);
+  auto tu = signal::ResampleCubic(truth.time_unix_s, truth.wind_up, wind.time_unix_s, ro);
+  if (!te || !tn || !tu) return;
+  for (const profile::Level& l : *found) {
+    if (l.kind != profile::LevelKind::kLoiter) continue;
+    auto s = profile::ComputeLevelStatistics(wind, l, aligned.output_rate_hz);
+    const std::size_t b = l.begin, m = l.end - l.begin;
+    auto t = profile::ComputeReynoldsStress(
+        std::span(*te).subspan(b, m), std::span(*tn).subspan(b, m), std::span(*tu).subspan(b, m));
+    if (!s || !t) continue;
+    ++levels;
+    const auto& r = s->stress;
+    tke = std::max(tke, std::abs(r.Tke() - t->Tke()) / t->Tke());
+    const double largest = t->Largest();
+    for (const auto [a, x] :
+         {std::pair{r.u1u1, t->u1u1}, std::pair{r.u2u2, t->u2u2}, std::pair{r.u3u3, t->u3u3},
+          std::pair{r.u1u2, t->u1u2}, std::pair{r.u1u3, t->u1u3}, std::pair{r.u2u3, t->u2u3}}) {
+      stress = std::max(stress, std::abs(a - x) / largest);
+    }
+  }
+}
 
 }  // namespace
 
@@ -101,6 +137,10 @@ sim::FlightSimulationOptions MakeOptions(const CaseSettings& c) {
     case Scenario::kLaminarOrbit:
       break;
     case Scenario::kTurbulentOrbit:
+      // Ten minutes: in turbulence the conditioned means need laps (issue 6's 620 s orbit).
+      o.duration_s = 600.0;
+      o.trajectory.airspeed_changes.push_back({360.0 + Draw(s, 15, -10, 10), 17.5});
+      o.trajectory.airspeed_changes.push_back({460.0 + Draw(s, 16, -10, 10), 19.5});
       o.wind.turbulence = Turbulence();
       break;
     case Scenario::kSteppedTurbulent:
@@ -204,6 +244,10 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.utc.max_error_s = std::abs(out.utc.error_s);
   }
   out.warnings = aligned->warnings;
+  if (settings.profile) {
+    ProfileErrors(wind->wind, *aligned, flight->truth, out.levels, out.worst_tke_error,
+                  out.worst_stress_error);
+  }
   if (settings.correct) {
     const auto t0 = std::chrono::steady_clock::now();
     auto s = bias::EstimateBiases(*config, *aligned, fit->calibration, settings.correction);
@@ -214,6 +258,11 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     auto c2 = flight::CompareWithTruth(corrected->wind, *aligned, truth, 8.0);
     if (!c2) return fail(c2.error());
     out.corrected_rmse = {c2->east.rmse, c2->north.rmse, c2->up.rmse};
+    if (settings.profile) {
+      int levels = 0;
+      ProfileErrors(corrected->wind, *aligned, flight->truth, levels, out.worst_tke_error_corrected,
+                    out.worst_stress_error_corrected);
+    }
     double sum = 0.0;
     std::size_t n = 0;
     const auto& a = wind->wind;
@@ -233,6 +282,7 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
     for (int k = 0; k < bias::kParameters; ++k) {
       out.applied[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].applied;
+      out.reasons[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].reason;
     }
     out.correction_warnings = s->warnings;
   }

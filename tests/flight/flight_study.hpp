@@ -38,6 +38,7 @@ struct CaseSettings {
   // The probe's clock tied by its true offset (as the bias tests do: the injected dt stays for
   // the correction to find) instead of the alignment.
   bool true_probe_offset = false;
+  bool profile = false;  // loiter-level statistics against the truth (uncorrected and corrected)
   bool correct = false;  // run flight correct (staged) too
   bias::BiasCorrectionOptions correction = DefaultCorrection();
   static bias::BiasCorrectionOptions DefaultCorrection() {
@@ -69,11 +70,17 @@ struct CaseResult {
   double reference_tau_sigma_s = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 3> wind_rmse{};  // east, north, up after flight process
   std::vector<std::string> warnings;
+  // With profile: over the loiter levels, the worst |k - k_true| / k_true and the worst stress
+  // error over the largest true stress, of the wind as processed and as corrected.
+  int levels = 0;
+  double worst_tke_error = 0.0, worst_stress_error = 0.0;
+  double worst_tke_error_corrected = 0.0, worst_stress_error_corrected = 0.0;
   // With correct:
   std::array<double, 3> corrected_rmse{};
   double correction_change_rms = 0.0;  // RMS of corrected - uncorrected wind (all components)
   std::array<double, bias::kParameters> estimate{}, uncertainty{}, truth{};
   std::array<bool, bias::kParameters> applied{};
+  std::array<std::string, bias::kParameters> reasons;  // why not applied
   std::vector<std::string> correction_warnings;
   double correction_s = 0.0;
 };

@@ -23,6 +23,29 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
   return text;
 }
 
+// The calibration's cross-validation RMSE at its chosen orders, as floors of the biases it
+// cannot be told from: alpha -> dtheta, beta -> dgamma (and dphi, through alpha), the pressure
+// coefficients -> zeta (|U_r| goes with sqrt(zeta q)). The worst of its speeds.
+Vector5 CalibrationFloor(const ProbeCalibration& calibration) {
+  Vector5 floor{};
+  for (const SpeedCalibration& s : calibration.speeds) {
+    if (s.cv_rmse.rows() == 0 || s.cv_rmse.cols() < kSurfaceOutputCount) continue;
+    const auto orders = s.Orders();
+    std::array<double, kSurfaceOutputCount> rmse{};
+    for (int o = 0; o < kSurfaceOutputCount; ++o) {
+      const Eigen::Index row = std::clamp<Eigen::Index>(
+          orders[static_cast<std::size_t>(o)] - s.cv_min_order, 0, s.cv_rmse.rows() - 1);
+      const double v = s.cv_rmse(row, o);
+      rmse[static_cast<std::size_t>(o)] = std::isfinite(v) ? v : 0.0;
+    }
+    floor[kDeltaTheta] = std::max(floor[kDeltaTheta], rmse[0]);
+    floor[kDeltaGamma] = std::max(floor[kDeltaGamma], rmse[1]);
+    floor[kDeltaPhi] = std::max(floor[kDeltaPhi], rmse[1]);
+    floor[kZeta] = std::max(floor[kZeta], std::hypot(rmse[2], rmse[3]));
+  }
+  return floor;
+}
+
 }  // namespace
 
 std::string_view ToString(BiasMethod m) {
@@ -133,7 +156,9 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
   out.segment.t1_s = static_cast<double>(problem->end()) / problem->rate_hz();
   out.notes = problem->notes();
 
+  out.calibration_floor = CalibrationFloor(calibration);
   detail::Evaluator eval(*problem, o);
+  eval.set_floor(out.calibration_floor);
   const Kind kind =
       o.objective == BiasObjective::kConditioned ? Kind::kConditioned : Kind::kVariance;
   out.objective = detail::Describe(kind);
@@ -245,6 +270,7 @@ std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s) {
   }
   if (!(u[kDeltaT] >= s.dt_scan_sigma_s)) u[kDeltaT] = s.dt_scan_sigma_s;
   u[kDeltaT] = std::hypot(u[kDeltaT], s.dt_systematic_s);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = std::hypot(u[k], s.calibration_floor[k]);
   // Not applied: what the data say of the bias that may remain, at most half its range.
   static constexpr std::array<double, kParameters> kHalfRange = {10.0, 3.0, 10.0, 0.2, 5.0};
   for (std::size_t k = 0; k < u.size(); ++k) {

@@ -49,6 +49,9 @@ class Evaluator {
   [[nodiscard]] const std::vector<double>& dt_filters() const { return dt_filters_; }
   // The dt of every filter whose whole-range scan had a minimum (the joint solve's starts).
   void set_dt_candidates(std::vector<double> dts) { dt_candidates_ = std::move(dts); }
+  // The calibration's floor of each bias's uncertainty (BiasCorrectionSummary).
+  void set_floor(const Vector5& floor) { floor_ = floor; }
+  [[nodiscard]] const Vector5& floor() const { return floor_; }
   [[nodiscard]] const std::vector<double>& dt_candidates() const { return dt_candidates_; }
   [[nodiscard]] const Conditioning& conditioning() const { return conditioning_; }  // of coarse()
   [[nodiscard]] const BiasProblem& full() const { return full_; }
@@ -77,6 +80,7 @@ class Evaluator {
   double dt_systematic_s_ = 0.0;
   double dt_scan_sigma_s_ = 0.0;
   std::vector<double> dt_filters_, dt_candidates_;
+  Vector5 floor_{};
   double fast_dt_ = 0.0;
   bool fast_scanned_ = false;
 };

@@ -27,10 +27,58 @@ namespace {
 constexpr Vector5 kNull = {0.0, 0.0, 0.0, 1.0, 0.0};
 constexpr const char* kUnit[] = {"deg", "deg", "deg", "", "s"};
 
+// The half range a parameter the data do not determine may take (its 1-sigma spread).
+double HeldSpread(std::size_t h, const ParameterDecision& d, const Bounds& bounds,
+                  const BiasCorrectionOptions& o) {
+  static constexpr Vector5 kHalfRange = {10.0, 3.0, 10.0, 0.2, 5.0};
+  if (std::isfinite(d.sigma) && d.sigma <= o.max_sigma[h]) {
+    return std::max(d.sigma, std::abs(d.estimate - kNull[h]));
+  }
+  return 0.5 * std::min(kHalfRange[h], bounds.upper[h] - bounds.lower[h]);
+}
+
+// The covariance of the free parameters at x, with what the held ones may be: a kept estimate
+// moves with a held value by -I_FF^-1 I_FH (dgamma takes up alpha * dphi on an orbit), over the
+// held one's spread (its own sigma when it was merely insignificant, half its range when the data
+// did not determine it).
+CovarianceOfFree Marginal(Evaluator& eval, const Vector5& x, const Mask5& free,
+                          const BiasCorrectionSummary& out, const Bounds& bounds) {
+  const Matrix5 info = InformationAt(eval, x);
+  CovarianceOfFree c = CovarianceFrom(info, free);
+  std::vector<int> kept, held;
+  for (int k = 0; k < kParameters; ++k)
+    (free[static_cast<std::size_t>(k)] ? kept : held).push_back(k);
+  if (kept.empty() || held.empty()) return c;
+  const auto nf = static_cast<Eigen::Index>(kept.size());
+  const auto nh = static_cast<Eigen::Index>(held.size());
+  Eigen::MatrixXd iff(nf, nf), ifh(nf, nh);
+  for (Eigen::Index a = 0; a < nf; ++a) {
+    for (Eigen::Index b = 0; b < nf; ++b) iff(a, b) = info(kept[a], kept[b]);
+    for (Eigen::Index b = 0; b < nh; ++b) ifh(a, b) = info(kept[a], held[b]);
+  }
+  const Eigen::MatrixXd d = -iff.completeOrthogonalDecomposition().solve(ifh);
+  Eigen::VectorXd spread(nh);
+  for (Eigen::Index b = 0; b < nh; ++b) {
+    const auto h = static_cast<std::size_t>(held[b]);
+    const double s = HeldSpread(h, out.decisions[h], bounds, eval.options());
+    spread(b) = s * s;
+  }
+  const Eigen::MatrixXd added = d * spread.asDiagonal() * d.transpose();
+  for (Eigen::Index a = 0; a < nf; ++a) {
+    for (Eigen::Index b = 0; b < nf; ++b) c.covariance(kept[a], kept[b]) += added(a, b);
+    const auto k = static_cast<std::size_t>(kept[a]);
+    if (std::isfinite(c.sigma[k])) {
+      c.sigma[k] = std::sqrt(std::max(0.0, c.covariance(kept[a], kept[a])));
+    }
+  }
+  return c;
+}
+
 // Each free parameter's uncertainty at x given the free set, and its blind share.
 Vector5 SigmaOf(Evaluator& eval, const Vector5& x, const Mask5& free,
-                const std::optional<Vector5>& extra, Vector5* blind = nullptr) {
-  const CovarianceOfFree c = CovarianceFrom(InformationAt(eval, x), free);
+                const std::optional<Vector5>& extra, const BiasCorrectionSummary& out,
+                const Bounds& bounds, Vector5* blind = nullptr) {
+  const CovarianceOfFree c = Marginal(eval, x, free, out, bounds);
   if (blind != nullptr) *blind = c.blind;
   Vector5 s = c.sigma;
   for (std::size_t k = 0; k < s.size(); ++k) {
@@ -40,6 +88,7 @@ Vector5 SigmaOf(Evaluator& eval, const Vector5& x, const Mask5& free,
       if (eval.dt_scan_sigma() > s[k]) s[k] = eval.dt_scan_sigma();
       s[k] = std::hypot(s[k], eval.dt_systematic());
     }
+    s[k] = std::hypot(s[k], eval.floor()[k]);
   }
   return s;
 }
@@ -141,7 +190,7 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
     free[static_cast<std::size_t>(k)] = out.decisions[static_cast<std::size_t>(k)].applied;
   }
   out.estimated = FromArray(x);
-  const Vector5 first = SigmaOf(eval, x, free, extra);
+  const Vector5 first = SigmaOf(eval, x, free, extra, out, bounds);
   for (int k = 0; k < kParameters; ++k) {
     const auto i = static_cast<std::size_t>(k);
     ParameterDecision& d = out.decisions[i];
@@ -151,7 +200,7 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
   }
   for (int round = 0; o.gate && round < kParameters; ++round) {
     Vector5 blind{};
-    const Vector5 sigma = SigmaOf(eval, x, free, extra, &blind);
+    const Vector5 sigma = SigmaOf(eval, x, free, extra, out, bounds, &blind);
     const Vector5 sensitivity = WindSensitivity(eval, x);
     int worst = -1;
     Verdict worst_verdict;
@@ -182,42 +231,9 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
     }
   }
   out.parameters = FromArray(x);
-  // The covariance of what is applied (Uncertainty() adds the spread and dt's own terms), with
-  // what the held ones may be: a kept estimate moves with a held value by -I_FF^-1 I_FH (dgamma
-  // takes up alpha * dphi on an orbit), over the held one's spread (its own sigma when it was
-  // merely insignificant, half its range when the data did not determine it).
-  const Matrix5 info = InformationAt(eval, x);
-  CovarianceOfFree c = CovarianceFrom(info, free);
-  std::vector<int> kept, held;
-  for (int k = 0; k < kParameters; ++k) {
-    (free[static_cast<std::size_t>(k)] ? kept : held).push_back(k);
-  }
-  if (!kept.empty() && !held.empty()) {
-    const auto nf = static_cast<Eigen::Index>(kept.size());
-    const auto nh = static_cast<Eigen::Index>(held.size());
-    Eigen::MatrixXd iff(nf, nf), ifh(nf, nh);
-    for (Eigen::Index a = 0; a < nf; ++a) {
-      for (Eigen::Index b = 0; b < nf; ++b) iff(a, b) = info(kept[a], kept[b]);
-      for (Eigen::Index b = 0; b < nh; ++b) ifh(a, b) = info(kept[a], held[b]);
-    }
-    const Eigen::MatrixXd d = -iff.completeOrthogonalDecomposition().solve(ifh);
-    static constexpr Vector5 kHalfRange = {10.0, 3.0, 10.0, 0.2, 5.0};
-    Eigen::VectorXd spread(nh);
-    for (Eigen::Index b = 0; b < nh; ++b) {
-      const auto h = static_cast<std::size_t>(held[b]);
-      const ParameterDecision& dh = out.decisions[h];
-      const double s = std::isfinite(dh.sigma) && dh.sigma <= o.max_sigma[h]
-                           ? std::max(dh.sigma, std::abs(dh.estimate - kNull[h]))
-                           : 0.5 * std::min(kHalfRange[h], bounds.upper[h] - bounds.lower[h]);
-      spread(b) = s * s;
-    }
-    const Eigen::MatrixXd added = d * spread.asDiagonal() * d.transpose();
-    for (Eigen::Index a = 0; a < nf; ++a) {
-      for (Eigen::Index b = 0; b < nf; ++b) c.covariance(kept[a], kept[b]) += added(a, b);
-      const auto k = static_cast<std::size_t>(kept[a]);
-      c.sigma[k] = std::sqrt(std::max(0.0, c.covariance(kept[a], kept[a])));
-    }
-  }
+  // The covariance of what is applied, with what the held ones may be (Uncertainty() adds the
+  // spread and dt's own terms).
+  const CovarianceOfFree c = Marginal(eval, x, free, out, bounds);
   for (int a = 0; a < kParameters; ++a) {
     for (int b = 0; b < kParameters; ++b) {
       out.covariance[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = c.covariance(a, b);

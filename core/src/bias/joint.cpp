@@ -55,8 +55,15 @@ struct Weights {
 
 class JointCost final : public ceres::CostFunction {
  public:
-  JointCost(Evaluator& eval, bool conditioned, const Weights& weights, const Vector5& frozen)
-      : eval_(eval), conditioned_(conditioned), w_(weights), frozen_(frozen) {
+  // all_derivatives: the high-passed rows carry their derivatives with respect to every bias
+  // (for the information: a slow filter's rows see dgamma as much as dt); else dt's alone.
+  JointCost(Evaluator& eval, bool conditioned, const Weights& weights, const Vector5& frozen,
+            bool all_derivatives = false)
+      : eval_(eval),
+        conditioned_(conditioned),
+        all_derivatives_(all_derivatives),
+        w_(weights),
+        frozen_(frozen) {
     cutoff_ = eval.dt_cutoff();
     const std::size_t m = hp_problem_.size();
     rate_ = hp_problem_.rate_hz();
@@ -79,7 +86,7 @@ class JointCost final : public ceres::CostFunction {
     const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
     // The high-passed rows see dt alone (the other biases frozen): through them the flow's own
     // fast variance would pull zeta and the angles towards a smaller measured turbulence.
-    Vector5 y = frozen_;
+    Vector5 y = all_derivatives_ ? x : frozen_;
     y[kDeltaT] = x[kDeltaT];
     eval_.Count();
     if (!hp_problem_.Evaluate(FromArray(y), wind_, jac)) return false;
@@ -96,8 +103,11 @@ class JointCost final : public ceres::CostFunction {
     FilterForDeltaT(wind_.east, rate_, cutoff_, hp_e_);
     FilterForDeltaT(wind_.north, rate_, cutoff_, hp_n_);
     if (jac) {
-      FilterForDeltaT(wind_.d_east[kDeltaT], rate_, cutoff_, hp_de_[kDeltaT]);
-      FilterForDeltaT(wind_.d_north[kDeltaT], rate_, cutoff_, hp_dn_[kDeltaT]);
+      for (int k = 0; k < kParameters; ++k) {
+        if (k != kDeltaT && !all_derivatives_) continue;
+        FilterForDeltaT(wind_.d_east[k], rate_, cutoff_, hp_de_[k]);
+        FilterForDeltaT(wind_.d_north[k], rate_, cutoff_, hp_dn_[k]);
+      }
     }
     double d[kParameters];
     for (std::size_t j : hp_rows_) {
@@ -105,8 +115,9 @@ class JointCost final : public ceres::CostFunction {
         const double r = (c == 0 ? hp_e_[j] : hp_n_[j]) * w_.highpass;
         const bool ok = std::isfinite(r);
         for (int k = 0; k < kParameters; ++k) {
-          d[k] = ok && jac && k == kDeltaT ? (c == 0 ? hp_de_[k][j] : hp_dn_[k][j]) * w_.highpass
-                                           : 0.0;
+          d[k] = ok && jac && (k == kDeltaT || all_derivatives_)
+                     ? (c == 0 ? hp_de_[k][j] : hp_dn_[k][j]) * w_.highpass
+                     : 0.0;
         }
         put(ok ? r : 0.0, d);
       }
@@ -187,7 +198,7 @@ class JointCost final : public ceres::CostFunction {
  private:
   Evaluator& eval_;
   const BiasProblem& hp_problem_ = eval_.ProblemFor(eval_.dt_cutoff());
-  bool conditioned_;
+  bool conditioned_, all_derivatives_;
   Weights w_;
   Vector5 frozen_;
   double rate_ = 200.0, cutoff_ = 1.0;
@@ -248,7 +259,9 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
 
 Matrix5 InformationAt(Evaluator& eval, const Vector5& x) {
   const bool conditioned = eval.options().objective == BiasObjective::kConditioned;
-  const JointCost cost(eval, conditioned, NoiseWeights(eval, x, conditioned), x);
+  // The filtered rows count for dt alone, as in the solve: with every derivative, a slow filter's
+  // rows claimed dphi determined on an orbit (its -0.36 deg against a true 0.9, "sigma 0.12").
+  const JointCost cost(eval, conditioned, NoiseWeights(eval, x, conditioned), x, false);
   const int m = cost.num_residuals();
   std::vector<double> residuals(static_cast<std::size_t>(m));
   std::vector<double> jacobian(static_cast<std::size_t>(m) * kParameters);

@@ -122,6 +122,10 @@ struct BiasCorrectionSummary {
   // sqrt(parts) (the spread of one part's estimate, scaled to the whole segment).
   std::vector<BiasParameters> part_parameters;
   std::optional<std::array<double, kParameters>> sigma_segments;
+  // What the calibration's own accuracy leaves of each bias (its cross-validation RMSE in alpha,
+  // beta and the pressure coefficients: a constant angle error looks like an attitude bias, a q
+  // error like zeta); combined in quadrature into every uncertainty. 0 where unknown.
+  std::array<double, kParameters> calibration_floor{};
   // The dt stage's systematic error: how far the chosen filter's dt may be biased by motion the
   // airframe shares with the gusts (from its lower neighbour, a bias falling as 1/cutoff^2).
   double dt_systematic_s = 0.0;
