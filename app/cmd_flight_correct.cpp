@@ -93,6 +93,7 @@ nlohmann::json SummaryJson(const bias::BiasCorrectionSummary& s) {
   j["estimated"] = ParametersJson(bias::ToArray(s.estimated));
   j["delta_t_systematic_s"] = s.dt_systematic_s;
   if (std::isfinite(s.dt_scan_sigma_s)) j["delta_t_scan_sigma_s"] = s.dt_scan_sigma_s;
+  j["calibration_floor"] = ParametersJson(s.calibration_floor);
   j["uncertainty"] = ParametersJson(bias::Uncertainty(s));
   if (s.orbit_peak) {
     const auto& o = *s.orbit_peak;

@@ -27,4 +27,7 @@ endif()
 if(PROBECAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+  # The independent flight generator (issue 24): written without the project's simulator, run by
+  # the flight-chain study as held-out material (tests/independent/README.md).
+  add_subdirectory(independent)
 endif()

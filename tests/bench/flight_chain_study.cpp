@@ -8,6 +8,8 @@
 //       [--first-seed K] [--lags 0,0.1,0.3,0.5] [--ins-gps on,off] [--noise on,off]
 //       [--biases none,paper000,table1] [--correct [--method staged|joint|paper] [--spread N]
 //       [--no-gate]] [--profile] [--true-probe-offset] [--duration S] [--threads N] [--csv FILE]
+//       [--independent GENERATOR]   (flights from tests/independent instead of the simulator)
+//       [--keep DIR]   (each flight's folder kept under DIR, for `probecal flight ...` on it)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,10 +72,11 @@ int main(int argc, char** argv) {
   std::vector<Biases> biases = {Biases::kNone};
   int seeds = 10, first_seed = 1, threads = 2;
   bool correct = false, true_probe = false, gate = true, profile = false;
+  std::string independent;
   probecal::bias::BiasMethod method = probecal::bias::BiasMethod::kStaged;
   int spread = 3;
   double duration = 0.0;
-  std::string csv_path;
+  std::string csv_path, keep;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -121,6 +124,8 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--correct") {
       correct = true;
+    } else if (a == "--independent") {
+      independent = value();
     } else if (a == "--profile") {
       profile = true;
     } else if (a == "--method") {
@@ -140,6 +145,8 @@ int main(int argc, char** argv) {
       threads = std::max(1, std::atoi(value().c_str()));
     } else if (a == "--csv") {
       csv_path = value();
+    } else if (a == "--keep") {
+      keep = value();
     } else {
       Usage("unknown option " + a);
     }
@@ -162,7 +169,9 @@ int main(int argc, char** argv) {
               c.duration_s = duration;
               c.correct = correct;
               c.profile = profile;
+              c.independent_generator = independent;
               c.true_probe_offset = true_probe;
+              c.keep_directory = keep;
               c.correction.method = method;
               c.correction.spread_parts = spread;
               c.correction.gate = gate;
@@ -206,7 +215,9 @@ int main(int argc, char** argv) {
                  "triangle_err_ms,triangle_sigma_ms,triangle_used");
     if (correct) {
       std::fprintf(f, ",change_rms,corr_rmse_e,corr_rmse_n,corr_rmse_u,correction_s");
-      for (const char* n : kNames) std::fprintf(f, ",%s,%s_u,%s_true,%s_applied", n, n, n, n);
+      for (const char* n : kNames) {
+        std::fprintf(f, ",%s,%s_u,%s_true,%s_applied,%s_z", n, n, n, n, n);
+      }
     }
     if (profile) {
       std::fprintf(f, ",levels,tke_err,stress_err,tke_err_corrected,stress_err_corrected");
@@ -232,8 +243,8 @@ int main(int argc, char** argv) {
         std::fprintf(f, ",%.5f,%.5f,%.5f,%.5f,%.3f", r.correction_change_rms, r.corrected_rmse[0],
                      r.corrected_rmse[1], r.corrected_rmse[2], r.correction_s);
         for (int k = 0; k < probecal::bias::kParameters; ++k) {
-          std::fprintf(f, ",%.6g,%.6g,%.6g,%d", r.estimate[k], r.uncertainty[k], r.truth[k],
-                       r.applied[k] ? 1 : 0);
+          std::fprintf(f, ",%.6g,%.6g,%.6g,%d,%.4g", r.estimate[k], r.uncertainty[k], r.truth[k],
+                       r.applied[k] ? 1 : 0, r.significance[k]);
         }
       }
       if (profile) {

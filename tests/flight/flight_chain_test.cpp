@@ -56,7 +56,9 @@ TEST(FlightChain, Issue24ProbeClockHoldsWhateverTheReferenceLag) {
       EXPECT_LE(std::abs(r.utc.error_s), 0.0005);
       EXPECT_LE(std::abs(r.ins.max_error_s), 0.002);
       EXPECT_LE(Worst(r.wind_rmse), 0.03);
-      if (lag > 0.0) EXPECT_NEAR(r.reference_tau_s, lag, 0.15);
+      if (lag > 0.0) {
+        EXPECT_NEAR(r.reference_tau_s, lag, 0.15);
+      }
     }
   }
 }

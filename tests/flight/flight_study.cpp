@@ -6,9 +6,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
+#include "probecal/calibration/calibration_points.hpp"
+#include "probecal/calibration/fit.hpp"
+#include "probecal/calibration/pcf_reader.hpp"
 #include "probecal/calibration/synthetic_flight_files.hpp"
+#include "probecal/core/file_io.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/flight/truth_check.hpp"
 #include "probecal/core/profile/level_statistics.hpp"
@@ -67,7 +72,7 @@ void ProfileErrors(const flight::WindSeries& wind, const flight::AlignedFlight& 
     const auto& r = s->stress;
     tke = std::max(tke, std::abs(r.Tke() - t->Tke()) / t->Tke());
     const double largest = t->Largest();
-    for (const auto [a, x] :
+    for (const auto& [a, x] :
          {std::pair{r.u1u1, t->u1u1}, std::pair{r.u2u2, t->u2u2}, std::pair{r.u3u3, t->u3u3},
           std::pair{r.u1u2, t->u1u2}, std::pair{r.u1u3, t->u1u3}, std::pair{r.u2u3, t->u2u3}}) {
       stress = std::max(stress, std::abs(a - x) / largest);
@@ -173,6 +178,94 @@ sim::FlightSimulationOptions MakeOptions(const CaseSettings& c) {
   return o;
 }
 
+namespace {
+
+// A flight folder ready for the pipeline: its configuration, the calibration of its probe and
+// its truth.
+struct Prepared {
+  std::filesystem::path dir;
+  flight::FlightConfig config;
+  ProbeCalibration calibration;
+  sim::TruthFile truth;
+};
+
+std::filesystem::path CaseFolder(const CaseSettings& c) {
+  if (!c.keep_directory.empty()) {
+    return std::filesystem::path(c.keep_directory) /
+           (std::string(ToString(c.scenario)) + "-" + std::string(ToString(c.biases)) + "-lag" +
+            std::to_string(static_cast<int>(std::lround(1000.0 * c.reference_lag_s))) + "ms-seed" +
+            std::to_string(c.seed));
+  }
+  return std::filesystem::temp_directory_path() /
+         ("probecal-study-" + std::to_string(::getpid()) + "-" +
+          std::to_string(g_case_counter.fetch_add(1)));
+}
+
+Result<Prepared> PrepareOwn(const CaseSettings& settings) {
+  const sim::FlightSimulationOptions options = MakeOptions(settings);
+  auto flight = sim::SimulateFlight(options);
+  if (!flight) return std::unexpected(flight.error());
+  Prepared p;
+  p.dir = CaseFolder(settings);
+  std::filesystem::remove_all(p.dir);
+  auto fit = calibration::WriteSyntheticFlightFiles(*flight, p.dir, {});
+  if (!fit) return std::unexpected(fit.error());
+  auto config = flight::ReadFlightConfig(p.dir / "flight.json");
+  if (!config) return std::unexpected(config.error());
+  p.config = std::move(*config);
+  p.calibration = fit->calibration;
+  p.truth.truth = flight->truth;
+  p.truth.clocks = flight->clocks;
+  p.truth.biases = options.biases;
+  return p;
+}
+
+// The independent generator (tests/independent) run as a program; its probe.pcf fitted as a
+// wind tunnel would (the library's default fit).
+Result<Prepared> PrepareIndependent(const CaseSettings& settings) {
+  static const char* kScenario[] = {"orbit-laminar", "orbit-turbulent", "stepped-turbulent",
+                                    "racetrack-laminar"};
+  Prepared p;
+  p.dir = CaseFolder(settings);
+  std::filesystem::remove_all(p.dir);
+  std::string command =
+      "'" + settings.independent_generator + "' -o '" + p.dir.string() + "' --scenario " +
+      kScenario[static_cast<int>(settings.scenario)] + " --seed " + std::to_string(settings.seed) +
+      " --reference-lag " + std::to_string(settings.reference_lag_s) + " --biases " +
+      std::string(settings.biases == Biases::kTableOne ? "table1" : ToString(settings.biases)) +
+      " --ins-gps-time " + (settings.ins_gps_time ? "on" : "off") + " --noise " +
+      (settings.noise ? "on" : "off") + " > /dev/null 2>&1";
+  if (settings.duration_s > 0.0) command += " --duration " + std::to_string(settings.duration_s);
+  if (std::system(command.c_str()) != 0) {
+    return MakeError(ErrorCode::kIo, "the independent generator failed: " + command);
+  }
+  auto pcf = calibration::ReadPcfFile(p.dir / "probe.pcf");
+  if (!pcf) return std::unexpected(pcf.error());
+  const ProbeDescription probe = calibration::ProbeFromPcf(*pcf);
+  auto fit = calibration::FitProbeCalibration(
+      probe, {calibration::SpeedDataFromPcf(*pcf, probe.ports)}, calibration::FitOptions{});
+  if (!fit) return std::unexpected(fit.error());
+  p.calibration = fit->calibration;
+  auto config = flight::ReadFlightConfig(p.dir / "flight.json");
+  if (!config) return std::unexpected(config.error());
+  p.config = std::move(*config);
+  auto bytes = ReadFileBytes(p.dir / "truth.csv");
+  if (!bytes) return std::unexpected(bytes.error());
+  auto truth = sim::ReadTruthCsv(*bytes);
+  if (!truth) return std::unexpected(truth.error());
+  p.truth = std::move(*truth);
+  return p;
+}
+
+const sim::ClockTruth* FindTruthClock(const sim::TruthFile& t, std::string_view sensor) {
+  for (const sim::ClockTruth& c : t.clocks) {
+    if (c.sensor == sensor) return &c;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 CaseResult RunFlightCase(const CaseSettings& settings) {
   CaseResult out;
   out.settings = settings;
@@ -180,23 +273,16 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.error = e.ToString();
     return out;
   };
-  const sim::FlightSimulationOptions options = MakeOptions(settings);
-  auto flight = sim::SimulateFlight(options);
-  if (!flight) return fail(flight.error());
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("probecal-study-" + std::to_string(::getpid()) +
-                                                "-" + std::to_string(g_case_counter.fetch_add(1)));
-  std::filesystem::remove_all(dir);
-  auto fit = calibration::WriteSyntheticFlightFiles(*flight, dir, {});
-  if (!fit) return fail(fit.error());
-  auto config = flight::ReadFlightConfig(dir / "flight.json");
-  if (!config) return fail(config.error());
-  sim::TruthFile truth;
-  truth.truth = flight->truth;
-  truth.clocks = flight->clocks;
-  truth.biases = options.biases;
-  const sim::ClockTruth* ap = flight->Clock("autopilot");
-  const sim::ClockTruth* daq = flight->Clock("probe_daq");
+  auto prepared =
+      settings.independent_generator.empty() ? PrepareOwn(settings) : PrepareIndependent(settings);
+  if (!prepared) return fail(prepared.error());
+  const std::filesystem::path dir = prepared->dir;
+  flight::FlightConfig* config = &prepared->config;
+  const ProbeCalibration& calibration = prepared->calibration;
+  const sim::TruthFile& truth = prepared->truth;
+  const double start_unix_s = truth.truth.time_unix_s.empty() ? 0.0 : truth.truth.time_unix_s[0];
+  const sim::ClockTruth* ap = FindTruthClock(truth, "autopilot");
+  const sim::ClockTruth* daq = FindTruthClock(truth, "probe_daq");
   if (settings.true_probe_offset && ap != nullptr && daq != nullptr) {
     // reference = r_ap + (1 + d_ap) t, stream = r_daq + (1 + d_daq) t.
     const double ratio = (1.0 + 1e-6 * ap->drift_ppm) / (1.0 + 1e-6 * daq->drift_ppm);
@@ -206,10 +292,10 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
   }
   auto streams = flight::LoadFlightStreams(*config);
   if (!streams) return fail(streams.error());
-  auto aligned = flight::AlignFlight(*config, *streams, fit->calibration);
-  std::filesystem::remove_all(dir);
+  auto aligned = flight::AlignFlight(*config, *streams, calibration);
+  if (settings.keep_directory.empty()) std::filesystem::remove_all(dir);
   if (!aligned) return fail(aligned.error());
-  auto wind = flight::ComputeFlightWind(*config, *aligned, fit->calibration);
+  auto wind = flight::ComputeFlightWind(*config, *aligned, calibration);
   if (!wind) return fail(wind.error());
   auto cmp = flight::CompareWithTruth(wind->wind, *aligned, truth, 8.0);
   if (!cmp) return fail(cmp.error());
@@ -238,29 +324,29 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     // UTC - boot at the tie's centre b: UTC = t0 + (b - r0) / (1 + d).
     const double b = aligned->utc.centre_s;
     const double true_offset =
-        options.start_unix_s + (b - ap->reading_at_start_s) / (1.0 + 1e-6 * ap->drift_ppm) - b;
+        start_unix_s + (b - ap->reading_at_start_s) / (1.0 + 1e-6 * ap->drift_ppm) - b;
     out.utc.error_s = aligned->utc.offset_s - true_offset;
     out.utc.uncertainty_s = aligned->utc_uncertainty_s;
     out.utc.max_error_s = std::abs(out.utc.error_s);
   }
   out.warnings = aligned->warnings;
   if (settings.profile) {
-    ProfileErrors(wind->wind, *aligned, flight->truth, out.levels, out.worst_tke_error,
+    ProfileErrors(wind->wind, *aligned, truth.truth, out.levels, out.worst_tke_error,
                   out.worst_stress_error);
   }
   if (settings.correct) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto s = bias::EstimateBiases(*config, *aligned, fit->calibration, settings.correction);
+    auto s = bias::EstimateBiases(*config, *aligned, calibration, settings.correction);
     out.correction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!s) return fail(s.error());
-    auto corrected = flight::ComputeFlightWind(*config, *aligned, fit->calibration, s->parameters);
+    auto corrected = flight::ComputeFlightWind(*config, *aligned, calibration, s->parameters);
     if (!corrected) return fail(corrected.error());
     auto c2 = flight::CompareWithTruth(corrected->wind, *aligned, truth, 8.0);
     if (!c2) return fail(c2.error());
     out.corrected_rmse = {c2->east.rmse, c2->north.rmse, c2->up.rmse};
     if (settings.profile) {
       int levels = 0;
-      ProfileErrors(corrected->wind, *aligned, flight->truth, levels, out.worst_tke_error_corrected,
+      ProfileErrors(corrected->wind, *aligned, truth.truth, levels, out.worst_tke_error_corrected,
                     out.worst_stress_error_corrected);
     }
     double sum = 0.0;
@@ -278,11 +364,13 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.correction_change_rms = n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
     out.estimate = bias::ToArray(s->parameters);
     out.uncertainty = bias::Uncertainty(*s);
-    const sim::BiasOptions& t = options.biases;
+    const sim::BiasOptions& t = truth.biases;
     out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
     for (int k = 0; k < bias::kParameters; ++k) {
       out.applied[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].applied;
       out.reasons[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].reason;
+      out.significance[static_cast<std::size_t>(k)] =
+          s->decisions[static_cast<std::size_t>(k)].significance;
     }
     out.correction_warnings = s->warnings;
   }

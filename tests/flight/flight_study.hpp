@@ -38,6 +38,13 @@ struct CaseSettings {
   // The probe's clock tied by its true offset (as the bias tests do: the injected dt stays for
   // the correction to find) instead of the alignment.
   bool true_probe_offset = false;
+  // Not empty: the flight comes from this independent generator (tests/independent, run as a
+  // program with the case's scenario, seed, lag, biases, INS GPS time and noise) instead of the
+  // project's simulator.
+  std::string independent_generator;
+  // Not empty: the flight's folder is written under this directory (named after the case) and
+  // kept, to look into one case with `probecal flight process/correct`.
+  std::string keep_directory;
   bool profile = false;  // loiter-level statistics against the truth (uncorrected and corrected)
   bool correct = false;  // run flight correct (staged) too
   bias::BiasCorrectionOptions correction = DefaultCorrection();
@@ -80,7 +87,8 @@ struct CaseResult {
   double correction_change_rms = 0.0;  // RMS of corrected - uncorrected wind (all components)
   std::array<double, bias::kParameters> estimate{}, uncertainty{}, truth{};
   std::array<bool, bias::kParameters> applied{};
-  std::array<std::string, bias::kParameters> reasons;  // why not applied
+  std::array<std::string, bias::kParameters> reasons;    // why not applied
+  std::array<double, bias::kParameters> significance{};  // of the first estimate (all free)
   std::vector<std::string> correction_warnings;
   double correction_s = 0.0;
 };

@@ -43,6 +43,10 @@ Vector5 CalibrationFloor(const ProbeCalibration& calibration) {
     floor[kDeltaPhi] = std::max(floor[kDeltaPhi], rmse[1]);
     floor[kZeta] = std::max(floor[kZeta], std::hypot(rmse[2], rmse[3]));
   }
+  // zeta is never known better than 0.02 %: the surfaces' error at the flight's own flow angles
+  // is not their rms over the grid (the synthetic flights' zeta came out 1.0-1.6e-4 off against
+  // a cross-validation floor of 5e-5), and the air density enters q too (0.05 K is 1.7e-4).
+  floor[kZeta] = std::max(floor[kZeta], 2e-4);
   return floor;
 }
 
@@ -133,13 +137,13 @@ void MeasureOrbitPeak(const BiasProblem& problem, const Vector5& x, BiasCorrecti
   out.orbit_peak = *drop;
 }
 
-// The correction on one segment; the significance gate (with extra_sigma, the spread over
-// disjoint parts, when known), the orbit peak and the covariance at the result.
+// The correction on one segment; the significance gate (with `parts`, the same on disjoint
+// parts of the segment, when known), the orbit peak and the covariance at the result.
 Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
                                            const flight::AlignedFlight& aligned,
                                            const ProbeCalibration& calibration,
                                            const BiasCorrectionOptions& o,
-                                           const std::optional<Vector5>& extra_sigma,
+                                           const std::optional<detail::PartsEvidence>& parts,
                                            const ProgressCallback& progress) {
   const auto t_start = std::chrono::steady_clock::now();
   auto segment = ChooseSegment(aligned, o);
@@ -236,7 +240,7 @@ Result<BiasCorrectionSummary> EstimateOnce(const flight::FlightConfig& config,
     }
   }
   if (!report(0.9, "bias correction: significance")) return cancelled();
-  if (auto ok = detail::GateParameters(eval, kind, x, bounds, extra_sigma, out); !ok) {
+  if (auto ok = detail::GateParameters(eval, kind, x, bounds, parts, out); !ok) {
     return std::unexpected(ok.error());
   }
   x = ToArray(out.parameters);
@@ -297,7 +301,7 @@ Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
   // The spread over disjoint parts first (each part corrected with every parameter free), so
   // the significance gate of the whole segment can weigh it.
   std::vector<BiasParameters> part_parameters;
-  std::optional<Vector5> spread;
+  std::optional<detail::PartsEvidence> evidence;
   std::vector<std::string> notes;
   int part_iterations = 0;
   double part_seconds = 0.0;
@@ -338,22 +342,23 @@ Result<BiasCorrectionSummary> EstimateBiases(const flight::FlightConfig& config,
         part_seconds += part->elapsed_s;
       }
       if (static_cast<int>(part_parameters.size()) == parts) {
-        Vector5 sd{};
-        for (std::size_t i = 0; i < sd.size(); ++i) {
-          const double mean = sum[i] / parts;
-          const double var = std::max(0.0, (sum2[i] - parts * mean * mean) / (parts - 1));
-          sd[i] = std::sqrt(var / parts);
+        detail::PartsEvidence e;
+        e.count = parts;
+        for (std::size_t i = 0; i < e.spread.size(); ++i) {
+          e.mean[i] = sum[i] / parts;
+          const double var = std::max(0.0, (sum2[i] - parts * e.mean[i] * e.mean[i]) / (parts - 1));
+          e.spread[i] = std::sqrt(var / parts);
         }
-        spread = sd;
+        evidence = e;
         notes.push_back(Format("sigma_segments: the spread of %.0f disjoint parts of %.0f s",
                                static_cast<double>(parts), length));
       }
     }
   }
-  auto out = EstimateOnce(config, aligned, calibration, o, spread, scaled(share * parts));
+  auto out = EstimateOnce(config, aligned, calibration, o, evidence, scaled(share * parts));
   if (!out) return out;
   out->part_parameters = std::move(part_parameters);
-  out->sigma_segments = spread;
+  if (evidence) out->sigma_segments = evidence->spread;
   out->iterations += part_iterations;
   out->elapsed_s += part_seconds;
   out->notes.insert(out->notes.end(), notes.begin(), notes.end());

@@ -151,10 +151,15 @@ Status HoldBlind(Evaluator& eval, Vector5& x, Mask5& free, BiasCorrectionSummary
 // The significance gate (decisions.cpp): decides, parameter by parameter, whether the segment
 // determines it (identifiable, away from its bounds, significant against its uncertainty) and
 // re-estimates the ones kept with the others held at their null values, until every kept one
-// passes. `extra_sigma`: uncertainties from elsewhere (the spread over disjoint parts) that the
-// decisions take into account. Fills out.parameters, decisions, sigma and covariance.
+// passes. `parts`: the same correction on disjoint parts of the segment (every parameter free),
+// whose spread the uncertainties take into account and against whose mean dt is checked.
+// Fills out.parameters, decisions, sigma and covariance.
+struct PartsEvidence {
+  int count = 0;
+  Vector5 spread{};  // standard deviation of the parts' estimates / sqrt(count)
+  Vector5 mean{};
+};
 Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bounds,
-                      const std::optional<std::array<double, kParameters>>& extra_sigma,
-                      BiasCorrectionSummary& out);
+                      const std::optional<PartsEvidence>& parts, BiasCorrectionSummary& out);
 
 }  // namespace probecal::bias::detail

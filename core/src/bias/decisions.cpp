@@ -4,7 +4,8 @@
 // over disjoint parts and, for dt, its scan's own error and systematic part. A parameter is
 // dropped (held at its null value) when, in this order of priority:
 //   it is not determined: its sigma exceeds options.max_sigma, or it leans on a direction the
-//     data do not see (dphi on an orbit acts almost exactly like dgamma * alpha);
+//     data do not see (dphi on an orbit acts almost exactly like dgamma * alpha), or (dt) the
+//     whole segment's estimate lies more than 3 sigma from its disjoint parts' mean;
 //   it sits at a bound (an optimiser that ran to a wall has found no minimum);
 //   it is not significant: within options.min_significance sigma of its null value (what noise
 //     alone gives: a likelihood-ratio test of one parameter);
@@ -26,6 +27,7 @@ namespace {
 
 constexpr Vector5 kNull = {0.0, 0.0, 0.0, 1.0, 0.0};
 constexpr const char* kUnit[] = {"deg", "deg", "deg", "", "s"};
+constexpr double kPartsApart = 3.0;  // sigma between the whole segment's dt and its parts' mean
 
 // The half range a parameter the data do not determine may take (its 1-sigma spread).
 double HeldSpread(std::size_t h, const ParameterDecision& d, const Bounds& bounds,
@@ -76,14 +78,14 @@ CovarianceOfFree Marginal(Evaluator& eval, const Vector5& x, const Mask5& free,
 
 // Each free parameter's uncertainty at x given the free set, and its blind share.
 Vector5 SigmaOf(Evaluator& eval, const Vector5& x, const Mask5& free,
-                const std::optional<Vector5>& extra, const BiasCorrectionSummary& out,
+                const std::optional<PartsEvidence>& parts, const BiasCorrectionSummary& out,
                 const Bounds& bounds, Vector5* blind = nullptr) {
   const CovarianceOfFree c = Marginal(eval, x, free, out, bounds);
   if (blind != nullptr) *blind = c.blind;
   Vector5 s = c.sigma;
   for (std::size_t k = 0; k < s.size(); ++k) {
     if (!free[k]) continue;
-    if (extra && (*extra)[k] > s[k]) s[k] = (*extra)[k];
+    if (parts && parts->spread[k] > s[k]) s[k] = parts->spread[k];
     if (k == kDeltaT) {
       if (eval.dt_scan_sigma() > s[k]) s[k] = eval.dt_scan_sigma();
       s[k] = std::hypot(s[k], eval.dt_systematic());
@@ -122,8 +124,16 @@ struct Verdict {
 };
 
 Verdict Judge(std::size_t i, const Vector5& x, const Vector5& sigma, const Vector5& blind,
-              const Vector5& sensitivity, const Bounds& bounds, const BiasCorrectionOptions& o) {
+              const Vector5& sensitivity, const Bounds& bounds,
+              const std::optional<PartsEvidence>& parts, const BiasCorrectionOptions& o) {
   Verdict v;
+  // dt is the minimum of a scan over seconds, through a filter chosen per segment: where the
+  // objective is flat (a laminar racetrack's few turns) the whole segment's minimum can lie far
+  // from every part's (-0.25 s against parts at +2 ms, "4.4 sigma"). The parts' mean and the
+  // whole estimate differ by less than their combined uncertainty when the data determine dt.
+  const double apart = parts && i == kDeltaT ? std::abs(x[i] - parts->mean[i]) /
+                                                   std::hypot(sigma[i], parts->spread[i])
+                                             : 0.0;
   const double range = bounds.upper[i] - bounds.lower[i];
   const bool at_bound =
       x[i] <= bounds.lower[i] + 0.01 * range || x[i] >= bounds.upper[i] - 0.01 * range;
@@ -139,6 +149,13 @@ Verdict Judge(std::size_t i, const Vector5& x, const Vector5& sigma, const Vecto
                 : std::string(
                       "not determined by the segment (its geometry does not separate it "
                       "from the others)");
+  } else if (apart > kPartsApart) {
+    v.cls = 0;
+    v.score = apart / kPartsApart;
+    v.why = FormatText(
+        "not determined by the segment (%.4g %s on the whole segment, %.4g on average over its %d "
+        "disjoint parts: %.1f sigma apart)",
+        x[i], kUnit[i], parts->mean[i], parts->count, apart);
   } else if (at_bound) {
     v.cls = 1;
     v.score = 1.0;
@@ -182,7 +199,7 @@ Status HoldBlind(Evaluator& eval, Vector5& x, Mask5& free, BiasCorrectionSummary
 }
 
 Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bounds,
-                      const std::optional<Vector5>& extra, BiasCorrectionSummary& out) {
+                      const std::optional<PartsEvidence>& parts, BiasCorrectionSummary& out) {
   const BiasCorrectionOptions& o = eval.options();
   // The parameters a joint solve already held stay held.
   Mask5 free;
@@ -190,7 +207,7 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
     free[static_cast<std::size_t>(k)] = out.decisions[static_cast<std::size_t>(k)].applied;
   }
   out.estimated = FromArray(x);
-  const Vector5 first = SigmaOf(eval, x, free, extra, out, bounds);
+  const Vector5 first = SigmaOf(eval, x, free, parts, out, bounds);
   for (int k = 0; k < kParameters; ++k) {
     const auto i = static_cast<std::size_t>(k);
     ParameterDecision& d = out.decisions[i];
@@ -200,14 +217,23 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
   }
   for (int round = 0; o.gate && round < kParameters; ++round) {
     Vector5 blind{};
-    const Vector5 sigma = SigmaOf(eval, x, free, extra, out, bounds, &blind);
+    const Vector5 sigma = SigmaOf(eval, x, free, parts, out, bounds, &blind);
     const Vector5 sensitivity = WindSensitivity(eval, x);
+    // Each decision carries the estimate and uncertainty it was judged on (the last round's).
+    for (int k = 0; k < kParameters; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (!free[i]) continue;
+      ParameterDecision& d = out.decisions[i];
+      d.estimate = x[i];
+      d.sigma = sigma[i];
+      d.significance = std::abs(d.estimate - kNull[i]) / d.sigma;
+    }
     int worst = -1;
     Verdict worst_verdict;
     for (int k = 0; k < kParameters; ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!free[i]) continue;
-      const Verdict v = Judge(i, x, sigma, blind, sensitivity, bounds, o);
+      const Verdict v = Judge(i, x, sigma, blind, sensitivity, bounds, parts, o);
       if (v.cls < worst_verdict.cls ||
           (v.cls == worst_verdict.cls && v.cls < 3 && v.score > worst_verdict.score)) {
         worst = k;

@@ -14,6 +14,7 @@
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -24,29 +25,89 @@ namespace {
 
 constexpr std::size_t kHighPassStride = 2;
 constexpr std::size_t kVarianceStride = 20;
-constexpr double kBatchSeconds = 10.0;
+constexpr double kBatchSeconds = 10.0;  // at least; longer where the wind stays correlated
 
-// Standard error of the mean of the time-ordered samples of x (where take(i)) by batch means.
+// The integral time scale of x (s): the autocorrelation summed up to its first zero, from the
+// samples at `rate` (NaN left out), over lags up to a quarter of the record.
+double IntegralTime(std::span<const double> x, double rate) {
+  double mean = 0.0;
+  std::size_t n = 0;
+  for (double v : x) {
+    if (std::isfinite(v)) mean += v, ++n;
+  }
+  if (n < 16) return 0.0;
+  mean /= static_cast<double>(n);
+  const auto acf = [&](std::size_t lag) {
+    double s = 0.0;
+    std::size_t m = 0;
+    for (std::size_t i = lag; i < x.size(); ++i) {
+      if (!std::isfinite(x[i]) || !std::isfinite(x[i - lag])) continue;
+      s += (x[i] - mean) * (x[i - lag] - mean);
+      ++m;
+    }
+    return m > 0 ? s / static_cast<double>(m) : 0.0;
+  };
+  const double c0 = acf(0);
+  if (!(c0 > 0.0)) return 0.0;
+  // Lags of about 0.25 s (the slow part matters here).
+  const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(rate / 4.0));
+  double sum = 0.5;
+  for (std::size_t lag = step; lag < x.size() / 4; lag += step) {
+    const double r = acf(lag) / c0;
+    if (r <= 0.0) break;
+    sum += r;
+  }
+  return sum * static_cast<double>(step) / rate;
+}
+
+// Standard error of the mean of the time-ordered samples of x (where side == which) by
+// overlapping batch means (Meketon & Schmeiser 1984): every window of `batch` consecutive samples
+// counts, which has about 1.5 times the degrees of freedom of disjoint batches of the same length
+// (in turbulence there are only a handful of those, and their scatter made the uncertainty of
+// dtheta from <W> swing by a factor of two between flights).
 double BatchStandardError(std::span<const double> x, const std::vector<std::uint8_t>* side,
                           int which, std::size_t batch) {
-  std::vector<double> means;
-  double sum = 0.0;
-  std::size_t count = 0;
+  std::vector<double> y;
+  y.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if ((side != nullptr && (*side)[i] != which) || !std::isfinite(x[i])) continue;
+    y.push_back(x[i]);
+  }
+  const std::size_t n = y.size();
+  if (batch == 0 || n < 3 * batch) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0.0;
+  for (double v : y) mean += v;
+  mean /= static_cast<double>(n);
+  double window = 0.0;
+  for (std::size_t i = 0; i < batch; ++i) window += y[i] - mean;
+  double sum2 = 0.0;
+  const double b = static_cast<double>(batch);
+  for (std::size_t j = 0;; ++j) {
+    sum2 += (window / b) * (window / b);
+    if (j + batch >= n) break;
+    window += y[j + batch] - y[j];
+  }
+  const double m = static_cast<double>(n - batch);
+  return std::sqrt(b * sum2 / (m * (m + 1.0)));
+}
+
+// The standard error of the mean of x (where side == which) from its variance and integral time
+// alone: sqrt(var * 2 T_int / T), T the time those samples span at `rate`.
+double ShortLagStandardError(std::span<const double> x, const std::vector<std::uint8_t>* side,
+                             int which, double integral_s, double rate) {
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if ((side != nullptr && (*side)[i] != which) || !std::isfinite(x[i])) continue;
     sum += x[i];
-    if (++count == batch) {
-      means.push_back(sum / static_cast<double>(batch));
-      sum = 0.0;
-      count = 0;
-    }
+    sum2 += x[i] * x[i];
+    ++n;
   }
-  if (means.size() < 3) return std::numeric_limits<double>::quiet_NaN();
-  double m = 0.0, m2 = 0.0;
-  for (double v : means) m += v;
-  m /= static_cast<double>(means.size());
-  for (double v : means) m2 += (v - m) * (v - m);
-  return std::sqrt(m2 / static_cast<double>(means.size() - 1) / static_cast<double>(means.size()));
+  if (n < 2 || !(rate > 0.0)) return 0.0;
+  const double mean = sum / static_cast<double>(n);
+  const double var = std::max(0.0, sum2 / static_cast<double>(n) - mean * mean);
+  const double span = static_cast<double>(n) / rate;
+  return std::sqrt(var * std::min(1.0, 2.0 * std::max(integral_s, 1.0 / rate) / span));
 }
 
 struct Weights {
@@ -236,18 +297,38 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
   }
   const BiasProblem& p = eval.coarse();
   if (!p.Evaluate(FromArray(x), w)) return out;
-  const auto batch = static_cast<std::size_t>(kBatchSeconds * p.rate_hz());
+  // Batches several integral times long: in turbulence the air an orbit samples stays correlated
+  // for tens of seconds (large eddies drift through the circle at the wind's speed), and 10 s
+  // batches understated the uncertainty of the means (dtheta from <W> 2-3 sigma off).
+  const double t_up = IntegralTime(w.up, p.rate_hz());
+  const double t_east = IntegralTime(w.east, p.rate_hz());
+  const double t_north = IntegralTime(w.north, p.rate_hz());
+  const double integral = std::max(t_up, std::max(t_east, t_north));
+  const double seconds = std::clamp(5.0 * integral, kBatchSeconds,
+                                    std::max(kBatchSeconds, p.size() / p.rate_hz() / 8.0));
+  const auto batch = static_cast<std::size_t>(seconds * p.rate_hz());
+  // The batch estimate, never below what the series' own short-lag correlation implies
+  // (variance x 2 T_int / T): with a handful of batches its scatter alone put dtheta's
+  // uncertainty at 0.08 deg on one stepped flight where 0.2 was right, and a bias-free flight
+  // got a dtheta of -0.24 deg "at 3 sigma".
+  const auto standard_error = [&](const std::vector<double>& v,
+                                  const std::vector<std::uint8_t>* side, int which,
+                                  double integral_s) {
+    const double se = BatchStandardError(v, side, which, batch);
+    const double floor = ShortLagStandardError(v, side, which, integral_s, p.rate_hz());
+    return std::isfinite(se) && side == nullptr ? std::max(se, floor) : se;
+  };
   const auto inverse = [](double se) { return std::isfinite(se) && se > 1e-6 ? 1.0 / se : 1e6; };
-  out.vertical = inverse(BatchStandardError(w.up, nullptr, 0, batch));
+  out.vertical = inverse(standard_error(w.up, nullptr, 0, t_up));
   if (conditioned) {
     const auto& side = eval.conditioning().side;
-    const auto pooled = [&](const std::vector<double>& v) {
-      const double a = BatchStandardError(v, &side, 1, batch);
-      const double b = BatchStandardError(v, &side, 0, batch);
+    const auto pooled = [&](const std::vector<double>& v, double integral_s) {
+      const double a = standard_error(v, &side, 1, integral_s);
+      const double b = standard_error(v, &side, 0, integral_s);
       return std::sqrt(a * a + b * b);
     };
-    out.delta_u = inverse(pooled(w.east));
-    out.delta_v = inverse(pooled(w.north));
+    out.delta_u = inverse(pooled(w.east, t_east));
+    out.delta_v = inverse(pooled(w.north, t_north));
   } else {
     const double v = VarianceObjective(w);
     out.variance = std::isfinite(v) && v > 0.0 ? 1.0 / std::sqrt(v) : 1.0;

@@ -256,34 +256,52 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
   }
   AirspeedTieFit out;
   const Eigen::Matrix2d cov = 2.0 * sigma2 * hess.inverse();
-  // A jackknife over eight groups of blocks: the INS velocity's slow errors and gusts show as the
-  // groups' disagreement, which the residuals' lag-one correlation does not see.
-  double jackknife = 0.0;
+  // A jackknife over eight groups of blocks, offset and drift refitted: the INS velocity's slow
+  // errors, gusts and a model that holds only roughly (straight legs give the wind triangle little
+  // to separate the wind from the airspeed) show as the groups' disagreement, which the residuals'
+  // lag-one correlation does not see.
+  double jackknife = 0.0, jackknife_drift = 0.0;
   {
     constexpr std::size_t kGroups = 8;
     const double half = std::max(0.02, 5.0 * std::sqrt(std::max(0.0, cov(0, 0))));
-    std::vector<double> offsets;
+    std::vector<double> offsets, drifts;
     for (std::size_t k = 0; k < kGroups; ++k) {
       tie.Exclude(k * tie.size() / kGroups, (k + 1) * tie.size() / kGroups);
-      constexpr double kG = 0.6180339887498949;
-      double a = best - half, b = best + half;
-      double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
-      double f1 = tie.Rss(x1, drift_ppm), f2 = tie.Rss(x2, drift_ppm);
-      while (b - a > 1e-5) {
-        if (f1 < f2) {
-          b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Rss(x1, drift_ppm);
-        } else {
-          a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Rss(x2, drift_ppm);
-        }
+      Trial trial{&tie, drift_ppm, drift_free};
+      std::vector<double> v{best};
+      std::vector<double> lo{best - half}, hi{best + half}, steps{0.002};
+      if (drift_free) {
+        v.push_back(drift_ppm);
+        lo.push_back(drift_ppm - 300.0);
+        hi.push_back(drift_ppm + 300.0);
+        steps.push_back(5.0);
       }
-      offsets.push_back(0.5 * (a + b));
+      try {
+        nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(v.size()));
+        opt.set_lower_bounds(lo);
+        opt.set_upper_bounds(hi);
+        opt.set_initial_step(steps);
+        opt.set_xtol_abs(std::vector<double>(v.size(), 1e-5));
+        opt.set_maxeval(120);
+        opt.set_min_objective(Objective, &trial);
+        double f = 0.0;
+        opt.optimize(v, f);
+      } catch (const std::exception&) {
+        // Nelder-Mead's roundoff stop: v holds its best point.
+      }
+      offsets.push_back(v[0]);
+      drifts.push_back(drift_free ? v[1] : drift_ppm);
     }
     tie.Include();
-    double mean = 0.0, ss = 0.0;
-    for (double v : offsets) mean += v;
-    mean /= static_cast<double>(kGroups);
-    for (double v : offsets) ss += (v - mean) * (v - mean);
-    jackknife = std::sqrt(ss * (kGroups - 1.0) / kGroups);
+    const auto spread = [](const std::vector<double>& x) {
+      double mean = 0.0, ss = 0.0;
+      for (double v : x) mean += v;
+      mean /= static_cast<double>(x.size());
+      for (double v : x) ss += (v - mean) * (v - mean);
+      return std::sqrt(ss * (static_cast<double>(x.size()) - 1.0) / static_cast<double>(x.size()));
+    };
+    jackknife = spread(offsets);
+    jackknife_drift = spread(drifts);
   }
   out.clock.offset_s = best;
   out.clock.drift_ppm = drift_ppm;
@@ -292,9 +310,9 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
                                  ? std::max(std::sqrt(cov(0, 0)), jackknife)
                                  : std::numeric_limits<double>::infinity();
   out.clock.drift_sigma_ppm =
-      drift_free
-          ? (cov(1, 1) > 0.0 ? std::sqrt(cov(1, 1)) : std::numeric_limits<double>::infinity())
-          : 0.0;
+      drift_free ? (cov(1, 1) > 0.0 ? std::max(std::sqrt(cov(1, 1)), jackknife_drift)
+                                    : std::numeric_limits<double>::infinity())
+                 : 0.0;
   out.clock.samples = samples;
   out.residual_rms = std::sqrt(rss / n);
   out.scale = scale;

@@ -161,7 +161,8 @@ Result<ClockOffset> AlignProbe(const FlightConfig& config, const FlightStreams& 
   if (how.wind_triangle) {
     auto tip = TipGroundVelocity(config, s.ins, ins_clock, dt);
     if (tip) {
-      const double width = std::clamp(5.0 * arsp.uncertainty_s + 0.05, 0.1, 1.0);
+      // Wide enough to find it where the autopilot airspeed is wrong (its sigma may not say so).
+      const double width = std::clamp(5.0 * arsp.uncertainty_s + 0.05, 0.3, 1.0);
       auto k = FitAirspeedTie(probe.t0, probe.grid_dt, probe.speed, tip->t, tip->n, tip->e, tip->d,
                               arsp.offset_s, width, how.drift_ppm);
       if (k) ApplyDriftPrior(k->clock, config.alignment.clock_drift_prior_ppm);

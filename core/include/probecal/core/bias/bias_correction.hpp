@@ -78,7 +78,7 @@ struct BiasCorrectionOptions {
   // A bias whose effect on the wind (its value times the rms of dW/d(bias) over the segment) is
   // below this is not worth applying (m/s): a calibration's own angle errors leave such traces.
   double min_effect_mps = 0.005;
-  double min_significance = 3.0;
+  double min_significance = 2.5;
   std::array<double, kParameters> max_sigma = {1.0, 1.0, 1.0, 0.03, 0.2};  // deg, 1, s
 
   [[nodiscard]] Status Validate() const;
@@ -102,7 +102,8 @@ struct SegmentReport {
 struct ParameterDecision {
   bool applied = true;
   std::string reason;  // empty when applied: "not determined by the segment (sigma 2.1 deg)", ...
-  // The first estimate, every parameter free, and its uncertainty and significance then.
+  // The estimate it was judged on (the last round that judged it: with the parameters held
+  // before it held), its uncertainty then and its significance.
   double estimate = 0.0;
   double sigma = std::numeric_limits<double>::quiet_NaN();
   double significance = std::numeric_limits<double>::quiet_NaN();  // |estimate - null| / sigma
@@ -150,7 +151,7 @@ struct BiasCorrectionSummary {
 
 // Each parameter's reported uncertainty: the larger of sigma and sigma_segments (NaN if neither),
 // for dt the largest of those and dt_scan_sigma_s, combined in quadrature with dt_systematic_s.
-// A parameter that was not applied has its first estimate's uncertainty (what the data say of
+// A parameter that was not applied has the uncertainty it was judged on (what the data say of
 // the bias that may remain), at most half its range.
 std::array<double, kParameters> Uncertainty(const BiasCorrectionSummary& s);
 
