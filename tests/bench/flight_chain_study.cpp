@@ -269,21 +269,24 @@ int main(int argc, char** argv) {
         .push_back(&r);
   }
   std::printf(
-      "| scenario | biases | lag s | INS GPS time | noise | ok | probe |err| median / max ms | "
-      "probe <= 5 ms | probe in 2 sigma | tau median s | INS |err| max ms | INS in 2 sigma | "
+      "| scenario | biases | lag s | INS GPS time | noise | ok | probe |err| at the centre median "
+      "/ "
+      "max ms | probe |err| over the flight median / max ms | probe <= 5 ms | probe in 2 sigma | "
+      "tau median s | INS |err| max ms | INS in 2 sigma | "
       "UTC |err| max ms | wind RMSE median / max m/s |%s%s\n",
       correct ? " change RMS median / max m/s | change <= 0.01 | applied within 2 sigma of truth "
                 "| corrected RMSE median / max m/s |"
               : "",
       profile ? " k err max % | stress err max % |" : "");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s%s\n",
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s%s\n",
               correct ? "---|---|---|---|" : "", profile ? "---|---|" : "");
   for (const auto& [key, rs] : groups) {
-    std::vector<double> pe, ie, ue, rmse, tau, change, corr, tke, stress, tke_c, stress_c;
+    std::vector<double> pc, pe, ie, ue, rmse, tau, change, corr, tke, stress, tke_c, stress_c;
     int ok = 0, within5 = 0, pcover = 0, icover = 0, small_change = 0, covered = 0;
     for (const CaseResult* r : rs) {
       if (!r->ok) continue;
       ++ok;
+      pc.push_back(std::abs(r->probe.error_s) * 1e3);
       pe.push_back(std::abs(r->probe.max_error_s) * 1e3);
       ie.push_back(std::abs(r->ins.max_error_s) * 1e3);
       ue.push_back(std::abs(r->utc.error_s) * 1e3);
@@ -309,11 +312,12 @@ int main(int argc, char** argv) {
     }
     const auto& [scenario, b, lag, g, n] = key;
     std::printf(
-        "| %s | %s | %.2f | %s | %s | %d/%zu | %.1f / %.1f | %d/%d | %d/%d | %.3f | %.2f | "
+        "| %s | %s | %.2f | %s | %s | %d/%zu | %.1f / %.1f | %.1f / %.1f | %d/%d | %d/%d | %.3f | "
+        "%.2f | "
         "%d/%d | %.2f | %.4f / %.4f |",
         scenario.c_str(), b.c_str(), lag, g ? "yes" : "no", n ? "yes" : "no", ok, rs.size(),
-        Median(pe), Max(pe), within5, ok, pcover, ok, Median(tau), Max(ie), icover, ok, Max(ue),
-        Median(rmse), Max(rmse));
+        Median(pc), Max(pc), Median(pe), Max(pe), within5, ok, pcover, ok, Median(tau), Max(ie),
+        icover, ok, Max(ue), Median(rmse), Max(rmse));
     if (correct) {
       std::printf(" %.4f / %.4f | %d/%d | %d/%d | %.4f / %.4f |", Median(change), Max(change),
                   small_change, ok, covered, ok, Median(corr), Max(corr));

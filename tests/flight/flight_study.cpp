@@ -280,8 +280,12 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
   flight::FlightConfig* config = &prepared->config;
   const ProbeCalibration& calibration = prepared->calibration;
   const sim::TruthFile& truth = prepared->truth;
-  const double start_unix_s = truth.truth.time_unix_s.empty() ? 0.0 : truth.truth.time_unix_s[0];
   const sim::ClockTruth* ap = FindTruthClock(truth, "autopilot");
+  // t0 of the clock lines (reading - offset), not the first truth row: another generator's rows
+  // start on its INS grid, up to a sample after t0.
+  const double start_unix_s = ap != nullptr ? ap->reading_at_start_s - ap->offset_s
+                              : truth.truth.time_unix_s.empty() ? 0.0
+                                                                : truth.truth.time_unix_s[0];
   const sim::ClockTruth* daq = FindTruthClock(truth, "probe_daq");
   if (settings.true_probe_offset && ap != nullptr && daq != nullptr) {
     // reference = r_ap + (1 + d_ap) t, stream = r_daq + (1 + d_daq) t.
@@ -365,7 +369,11 @@ CaseResult RunFlightCase(const CaseSettings& settings) {
     out.estimate = bias::ToArray(s->parameters);
     out.uncertainty = bias::Uncertainty(*s);
     const sim::BiasOptions& t = truth.biases;
-    out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s};
+    // dt relative to the probe clock the alignment found: the sample stamped t holds the flow of
+    // t - dt_s, and an offset found e late moves it to t + e, so what remains is dt_s + e (with
+    // the project's own alignment a 2.6 s dt is mostly taken up by the clock tie).
+    const double taken_up = settings.true_probe_offset ? 0.0 : out.probe.error_s;
+    out.truth = {t.dtheta_deg, t.dphi_deg, t.dgamma_deg, t.zeta, t.dt_s + taken_up};
     for (int k = 0; k < bias::kParameters; ++k) {
       out.applied[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].applied;
       out.reasons[static_cast<std::size_t>(k)] = s->decisions[static_cast<std::size_t>(k)].reason;

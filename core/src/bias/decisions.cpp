@@ -27,6 +27,9 @@ namespace {
 
 constexpr Vector5 kNull = {0.0, 0.0, 0.0, 1.0, 0.0};
 constexpr const char* kUnit[] = {"deg", "deg", "deg", "", "s"};
+// A staged round that moves no parameter by more than this has converged (deg, deg, deg, 1, s):
+// about twice the stages' stopping tolerances.
+constexpr Vector5 kConverged = {2e-3, 2e-3, 2e-3, 2e-5, 2e-4};
 constexpr double kPartsApart = 3.0;  // sigma between the whole segment's dt and its parts' mean
 
 // The half range a parameter the data do not determine may take (its 1-sigma spread).
@@ -253,7 +256,17 @@ Status GateParameters(Evaluator& eval, Kind kind, Vector5 x, const Bounds& bound
     } else if (o.method == BiasMethod::kPaperLiteral) {
       PaperRounds(eval, kind, x, bounds, free, out);
     } else {
-      for (int r = 0; r < o.rounds; ++r) StagedRound(eval, kind, x, bounds, free, 0.3, false, out);
+      // From the solution at hand: rounds until one moves no kept parameter by more than the
+      // stages' own tolerance (another would not move it either).
+      for (int r = 0; r < o.rounds; ++r) {
+        const Vector5 before = x;
+        StagedRound(eval, kind, x, bounds, free, 0.3, false, out);
+        bool moved = false;
+        for (std::size_t k = 0; k < x.size(); ++k) {
+          moved = moved || (free[k] && std::abs(x[k] - before[k]) > kConverged[k]);
+        }
+        if (!moved) break;
+      }
     }
   }
   out.parameters = FromArray(x);

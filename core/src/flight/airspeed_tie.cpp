@@ -28,9 +28,21 @@ struct Block {
 
 class Tie {
  public:
+  // step: the reference samples' spacing. A block's mean of x^2 is read from the running
+  // integral of x^2 over the span its samples cover (two interpolations instead of one per
+  // sample: the same mean for an airspeed, a fifth of the work).
   Tie(const detail::UniformSignal& x, std::span<const double> t, std::vector<Block> blocks,
-      int windows, double centre)
-      : x_(x), t_(t), blocks_(std::move(blocks)), windows_(windows), centre_(centre) {}
+      int windows, double centre, double step)
+      : x_(x), t_(t), blocks_(std::move(blocks)), windows_(windows), centre_(centre), step_(step) {
+    const std::vector<double>& v = x_.values();
+    integral_.resize(v.size());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i > 0) sum += 0.5 * (v[i] * v[i] + v[i - 1] * v[i - 1]);
+      integral_[i] = sum;
+    }
+    Prepare();
+  }
 
   int evaluations = 0;
   [[nodiscard]] double centre() const { return centre_; }
@@ -39,45 +51,52 @@ class Tie {
   void Exclude(std::size_t first, std::size_t last) {
     skip_first_ = first;
     skip_last_ = last;
+    Prepare();
   }
-  void Include() { skip_first_ = skip_last_ = 0; }
+  void Include() { Exclude(0, 0); }
   [[nodiscard]] int parameters() const { return 1 + 4 * windows_; }
 
   // The residual sum of squares at a clock; `residuals` (per block) and the scale on request.
+  // The unknowns (b, and W_k, c_k per window) by the normal equations in their block structure:
+  // a window's 4 x 4 block does not depend on the clock (precomputed and factorised), only the
+  // couplings with b do, so b comes from its Schur complement and each window from its block.
   double Rss(double offset, double drift_ppm, std::vector<double>* residuals = nullptr,
              double* scale = nullptr) {
     ++evaluations;
     const double k = 1e-6 * drift_ppm;
-    const int p = parameters();
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(p, p);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
     rows_.resize(blocks_.size());
-    double yy = 0.0;
+    std::vector<Eigen::Vector4d>& coupling = coupling_;
+    coupling.assign(static_cast<std::size_t>(windows_), Eigen::Vector4d::Zero());
+    double a00 = 0.0, r0 = 0.0;
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       if (b >= skip_first_ && b < skip_last_) continue;
       const Block& blk = blocks_[b];
-      double x2 = 0.0;
-      for (std::size_t i = blk.first; i < blk.first + blk.count; ++i) {
-        const double v = x_.At((t_[i] - offset + k * centre_) / (1.0 + k));
-        x2 += v * v;
-      }
-      x2 /= static_cast<double>(blk.count);
+      const double lo = t_[blk.first] - 0.5 * step_;
+      const double hi = t_[blk.first + blk.count - 1] + 0.5 * step_;
+      const double u_lo = ((lo - offset + k * centre_) / (1.0 + k) - x_.t0()) / x_.dt();
+      const double u_hi = ((hi - offset + k * centre_) / (1.0 + k) - x_.t0()) / x_.dt();
+      const double x2 =
+          (detail::CatmullRom(integral_, u_hi) - detail::CatmullRom(integral_, u_lo)) /
+          (u_hi - u_lo);
       rows_[b] = x2;
-      const int w = 1 + 4 * blk.window;
-      const double row[5] = {x2, 2.0 * blk.gn, 2.0 * blk.ge, 2.0 * blk.gd, -1.0};
-      const int index[5] = {0, w, w + 1, w + 2, w + 3};
-      for (int r = 0; r < 5; ++r) {
-        rhs(index[r]) += row[r] * blk.g2;
-        for (int c = 0; c < 5; ++c) a(index[r], index[c]) += row[r] * row[c];
-      }
-      yy += blk.g2 * blk.g2;
+      a00 += x2 * x2;
+      r0 += x2 * blk.g2;
+      coupling[static_cast<std::size_t>(blk.window)] += x2 * Row(blk);
     }
-    // A window left without blocks by the exclusion has no rows: keep its unknowns at zero.
-    for (int k = 0; k < p; ++k) {
-      if (a(k, k) == 0.0) a(k, k) = 1.0;
+    double s = a00, t = r0;
+    for (std::size_t w = 0; w < coupling.size(); ++w) {
+      if (!used_[w]) continue;
+      s -= coupling[w].dot(inverse_c_[w] = solve_[w].solve(coupling[w]));
+      t -= coupling[w].dot(solve_y_[w]);
     }
-    const Eigen::VectorXd beta = a.ldlt().solve(rhs);
-    if (!beta.allFinite() || !(beta(0) > 0.0)) return std::numeric_limits<double>::infinity();
+    const double scale_b = t / s;
+    if (!std::isfinite(scale_b) || !(scale_b > 0.0)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    for (std::size_t w = 0; w < coupling.size(); ++w) {
+      beta_[w] = used_[w] ? Eigen::Vector4d(solve_y_[w] - scale_b * inverse_c_[w])
+                          : Eigen::Vector4d::Zero();
+    }
     double rss = 0.0;
     if (residuals != nullptr) residuals->resize(blocks_.size());
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
@@ -86,20 +105,48 @@ class Tie {
         continue;
       }
       const Block& blk = blocks_[b];
-      const int w = 1 + 4 * blk.window;
-      const double model = beta(0) * rows_[b] +
-                           2.0 * (beta(w) * blk.gn + beta(w + 1) * blk.ge + beta(w + 2) * blk.gd) -
-                           beta(w + 3);
+      const double model =
+          scale_b * rows_[b] + Row(blk).dot(beta_[static_cast<std::size_t>(blk.window)]);
       const double r = blk.g2 - model;
       rss += r * r;
       if (residuals != nullptr) (*residuals)[b] = r;
     }
-    if (scale != nullptr) *scale = beta(0);
-    (void)yy;
+    if (scale != nullptr) *scale = scale_b;
     return rss;
   }
 
  private:
+  // A block's row of the window's unknowns (W_n, W_e, W_d, c).
+  static Eigen::Vector4d Row(const Block& blk) {
+    return {2.0 * blk.gn, 2.0 * blk.ge, 2.0 * blk.gd, -1.0};
+  }
+
+  // The windows' blocks of the normal equations over the included blocks, factorised.
+  void Prepare() {
+    const auto n = static_cast<std::size_t>(windows_);
+    std::vector<Eigen::Matrix4d> a(n, Eigen::Matrix4d::Zero());
+    std::vector<Eigen::Vector4d> y(n, Eigen::Vector4d::Zero());
+    used_.assign(n, false);
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      if (b >= skip_first_ && b < skip_last_) continue;
+      const Block& blk = blocks_[b];
+      const auto w = static_cast<std::size_t>(blk.window);
+      const Eigen::Vector4d r = Row(blk);
+      a[w] += r * r.transpose();
+      y[w] += r * blk.g2;
+      used_[w] = true;
+    }
+    solve_.assign(n, Eigen::LDLT<Eigen::Matrix4d>());
+    solve_y_.assign(n, Eigen::Vector4d::Zero());
+    inverse_c_.assign(n, Eigen::Vector4d::Zero());
+    beta_.assign(n, Eigen::Vector4d::Zero());
+    for (std::size_t w = 0; w < n; ++w) {
+      if (!used_[w]) continue;
+      solve_[w].compute(a[w]);
+      solve_y_[w] = solve_[w].solve(y[w]);
+    }
+  }
+
   const detail::UniformSignal& x_;
   std::span<const double> t_;
   std::vector<Block> blocks_;
@@ -107,6 +154,11 @@ class Tie {
   double centre_;
   std::size_t skip_first_ = 0, skip_last_ = 0;
   std::vector<double> rows_;
+  std::vector<bool> used_;
+  std::vector<Eigen::LDLT<Eigen::Matrix4d>> solve_;
+  std::vector<Eigen::Vector4d> solve_y_, inverse_c_, beta_, coupling_;
+  double step_;
+  std::vector<double> integral_;  // of x^2, in samples
 };
 
 struct Trial {
@@ -180,7 +232,7 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
     b.window = std::min(windows - 1, static_cast<int>((t[b.first] - start) / window_s));
   }
   const double centre = sum_s / static_cast<double>(blocks.size());
-  Tie tie(signal, t, std::move(blocks), windows, centre);
+  Tie tie(signal, t, std::move(blocks), windows, centre, step);
   const double d0 = drift.value_or(0.0);
   // Scan and golden section of the offset, then the offset and drift together.
   const double scan = std::clamp(width / 50.0, 0.001, 0.05);
@@ -200,7 +252,7 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
     double a = best - scan, b = best + scan;
     double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
     double f1 = tie.Rss(x1, d0), f2 = tie.Rss(x2, d0);
-    while (b - a > 1e-6) {
+    while (b - a > 1e-5) {
       if (f1 < f2) {
         b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Rss(x1, d0);
       } else {
@@ -219,7 +271,7 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
       opt.set_lower_bounds({best - scan, -1000.0});
       opt.set_upper_bounds({best + scan, 1000.0});
       opt.set_initial_step({0.002, 10.0});
-      opt.set_xtol_abs({1e-6, 0.01});
+      opt.set_xtol_abs({1e-5, 0.05});  // 10 us and 0.05 ppm: far below the sigmas
       opt.set_ftol_rel(1e-14);
       opt.set_maxeval(300);
       opt.set_min_objective(Objective, &trial);
@@ -281,7 +333,7 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
         opt.set_lower_bounds(lo);
         opt.set_upper_bounds(hi);
         opt.set_initial_step(steps);
-        opt.set_xtol_abs(std::vector<double>(v.size(), 1e-5));
+        opt.set_xtol_abs(drift_free ? std::vector<double>{1e-5, 0.05} : std::vector<double>{1e-5});
         opt.set_maxeval(120);
         opt.set_min_objective(Objective, &trial);
         double f = 0.0;

@@ -96,6 +96,8 @@ class Problem {
     skip_last_ = last;
   }
   void Include() { skip_first_ = skip_last_ = 0; }
+  // Every stride-th record only (a scan for the basin; 1: all).
+  void SetStride(std::size_t stride) { stride_ = std::max<std::size_t>(1, stride); }
 
   [[nodiscard]] std::size_t size() const { return t_.size(); }
   [[nodiscard]] double centre() const { return centre_; }
@@ -107,7 +109,7 @@ class Problem {
     signal_.SetTimeConstant(p.tau);
     const double k = 1e-6 * p.drift_ppm;
     w.resize(t_.size());
-    for (std::size_t i = 0; i < t_.size(); ++i) {
+    for (std::size_t i = 0; i < t_.size(); i += stride_) {
       const double s = (t_[i] - p.offset + k * centre_) / (1.0 + k);
       w[i] = window_[i] > 0.0 ? signal_.Mean(s - window_[i] / (1.0 + k), s) : signal_.Point(s);
     }
@@ -117,7 +119,7 @@ class Problem {
   double Rss(const Params& p, double* scale = nullptr, double* bias = nullptr) {
     Model(p, w_);
     double wm = 0.0, ym = 0.0, n = 0.0;
-    for (std::size_t i = 0; i < w_.size(); ++i) {
+    for (std::size_t i = 0; i < w_.size(); i += stride_) {
       if (i >= skip_first_ && i < skip_last_) continue;
       wm += w_[i];
       ym += y_[i];
@@ -126,7 +128,7 @@ class Problem {
     wm /= n;
     ym /= n;
     double sxx = 0.0, sxy = 0.0, syy = 0.0;
-    for (std::size_t i = 0; i < w_.size(); ++i) {
+    for (std::size_t i = 0; i < w_.size(); i += stride_) {
       if (i >= skip_first_ && i < skip_last_) continue;
       const double a = w_[i] - wm, b = y_[i] - ym;
       sxx += a * a;
@@ -148,7 +150,7 @@ class Problem {
   LaggedSignal& signal_;
   std::vector<double> t_, y_, window_;
   double centre_, syy_ = 0.0;
-  std::size_t skip_first_ = 0, skip_last_ = 0;
+  std::size_t skip_first_ = 0, skip_last_ = 0, stride_ = 1;
   std::vector<double> w_;
 };
 

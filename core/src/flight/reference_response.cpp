@@ -135,6 +135,8 @@ Result<ReferenceResponseFit> FitReferenceResponse(
   for (std::size_t k = 0; k < taus.size(); ++k) {
     Params p{initial_offset_s, o.drift_ppm.value_or(0.0), taus[k]};
     double scan_best = std::numeric_limits<double>::infinity(), at = initial_offset_s;
+    // The scan only finds the basin: about 3000 records do (a 20-minute flight has 12 000).
+    problem.SetStride(problem.size() / 3000);
     for (double d = initial_offset_s - width; d <= initial_offset_s + width + 1e-12; d += step) {
       p.offset = d;
       const double r = problem.Rss(p);
@@ -143,6 +145,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
         at = d;
       }
     }
+    problem.SetStride(1);
     p.offset = Golden(
         [&](double d) {
           Params q = p;
@@ -175,7 +178,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
           q.offset = d;
           return problem.Rss(q);
         },
-        centre_offset - half, centre_offset + half, 1e-6);
+        centre_offset - half, centre_offset + half, 1e-5);
     return problem.Rss(p);
   };
   const auto best_drift = [&](Params& p) {
@@ -186,17 +189,17 @@ Result<ReferenceResponseFit> FitReferenceResponse(
           q.drift_ppm = d;
           return best_offset(q);
         },
-        -o.max_drift_ppm, o.max_drift_ppm, 0.01);
+        -o.max_drift_ppm, o.max_drift_ppm, 0.2);
     best_offset(p);
   };
-  const auto profile_tau = [&](Params& p, double lo, double hi) {
+  const auto profile_tau = [&](Params& p, double lo, double hi, double tolerance = 1e-4) {
     p.tau = Golden(
         [&](double tau) {
           Params q = p;
           q.tau = tau;
           return best_offset(q);
         },
-        lo, hi, 1e-4);
+        lo, hi, tolerance);
     best_offset(p);
   };
   for (int pass = 0; pass < 2; ++pass) {
@@ -305,18 +308,22 @@ Result<ReferenceResponseFit> FitReferenceResponse(
   {
     constexpr std::size_t kBlocks = 8;
     std::vector<double> offsets;
+    // (At most about 6000 records per refit: a long flight's blocks say the same with half.)
+    problem.SetStride(problem.size() / 6000);
     for (std::size_t k = 0; k < kBlocks; ++k) {
       problem.Exclude(k * problem.size() / kBlocks, (k + 1) * problem.size() / kBlocks);
       Params p = best;
       if (tau_free) {
+        // (Each block's offset to well below the blocks' spread: tau to 1 ms.)
         profile_tau(p, std::max(0.0, best.tau - 0.1),
-                    std::min(o.max_time_constant_s, best.tau + 0.1));
+                    std::min(o.max_time_constant_s, best.tau + 0.1), 1e-3);
       } else {
         best_offset(p);
       }
       offsets.push_back(p.offset);
     }
     problem.Include();
+    problem.SetStride(1);
     double mean = 0.0;
     for (double v : offsets) mean += v;
     mean /= static_cast<double>(offsets.size());

@@ -26,6 +26,7 @@ class Tie {
         gps_v_(std::move(gps_v)),
         centre_(centre) {
     options_.max_gap_s = 0.5;
+    options_.input_times_checked = true;  // FitVelocityTie checked them
   }
 
   int evaluations = 0;

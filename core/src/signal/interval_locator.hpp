@@ -22,7 +22,12 @@ class IntervalLocator {
       const auto it = std::upper_bound(t_.begin(), t_.end(), x);
       j_ = std::min(static_cast<std::size_t>(it - t_.begin()) - 1, n - 2);
     }
-    while (j_ + 2 < n && t_[j_ + 1] <= x) ++j_;
+    // Forward: a few steps, else a binary search from here (sparse queries of a dense record).
+    for (int step = 0; step < 8 && j_ + 2 < n && t_[j_ + 1] <= x; ++step) ++j_;
+    if (j_ + 2 < n && t_[j_ + 1] <= x) {
+      const auto it = std::upper_bound(t_.begin() + static_cast<std::ptrdiff_t>(j_), t_.end(), x);
+      j_ = std::min(static_cast<std::size_t>(it - t_.begin()) - 1, n - 2);
+    }
     return static_cast<std::ptrdiff_t>(j_);
   }
 

@@ -90,7 +90,9 @@ Status ResampleCubicInto(std::span<const double> t_in, std::span<const double> x
   if (out.size() != t_out.size()) {
     return MakeError(ErrorCode::kInvalidArgument, "resample: output span and t_out differ");
   }
-  if (auto s = CheckIncreasingTimes(t_in, "t_in"); !s) return s;
+  if (!options.input_times_checked) {
+    if (auto s = CheckIncreasingTimes(t_in, "t_in"); !s) return s;
+  }
 
   const Knots k{t_in, x_in, options.max_gap_s};
   detail::IntervalLocator locate(t_in);

@@ -33,6 +33,8 @@ struct ResampleOptions {
   double max_gap_s = 1.0;
   // For the angle variant: the range the output angles are wrapped into.
   AngleRange angle_range = AngleRange::kSigned180;
+  // The caller has checked the input times (finite, increasing) once for many calls on them.
+  bool input_times_checked = false;
 
   [[nodiscard]] Status Validate() const;
 };
