@@ -86,7 +86,8 @@ class Tie {
     double s = a00, t = r0;
     for (std::size_t w = 0; w < coupling.size(); ++w) {
       if (!used_[w]) continue;
-      s -= coupling[w].dot(inverse_c_[w] = solve_[w].solve(coupling[w]));
+      inverse_c_[w] = inverse_[w] * coupling[w];
+      s -= coupling[w].dot(inverse_c_[w]);
       t -= coupling[w].dot(solve_y_[w]);
     }
     const double scale_b = t / s;
@@ -136,14 +137,16 @@ class Tie {
       y[w] += r * blk.g2;
       used_[w] = true;
     }
-    solve_.assign(n, Eigen::LDLT<Eigen::Matrix4d>());
+    inverse_.assign(n, Eigen::Matrix4d::Zero());
     solve_y_.assign(n, Eigen::Vector4d::Zero());
     inverse_c_.assign(n, Eigen::Vector4d::Zero());
     beta_.assign(n, Eigen::Vector4d::Zero());
     for (std::size_t w = 0; w < n; ++w) {
       if (!used_[w]) continue;
-      solve_[w].compute(a[w]);
-      solve_y_[w] = solve_[w].solve(y[w]);
+      // The block's inverse through its LDLT (the same as solving each right-hand side).
+      const Eigen::LDLT<Eigen::Matrix4d> ldlt(a[w]);
+      inverse_[w] = ldlt.solve(Eigen::Matrix4d::Identity());
+      solve_y_[w] = inverse_[w] * y[w];
     }
   }
 
@@ -155,7 +158,7 @@ class Tie {
   std::size_t skip_first_ = 0, skip_last_ = 0;
   std::vector<double> rows_;
   std::vector<bool> used_;
-  std::vector<Eigen::LDLT<Eigen::Matrix4d>> solve_;
+  std::vector<Eigen::Matrix4d> inverse_;
   std::vector<Eigen::Vector4d> solve_y_, inverse_c_, beta_, coupling_;
   double step_;
   std::vector<double> integral_;  // of x^2, in samples
