@@ -19,6 +19,7 @@
 #include <limits>
 
 #include "bias_internal.hpp"
+#include "probecal/core/signal/correlation.hpp"
 
 namespace probecal::bias::detail {
 namespace {
@@ -27,37 +28,14 @@ constexpr std::size_t kHighPassStride = 2;
 constexpr std::size_t kVarianceStride = 20;
 constexpr double kBatchSeconds = 10.0;  // at least; longer where the wind stays correlated
 
-// The integral time scale of x (s): the autocorrelation summed up to its first zero, from the
-// samples at `rate` (NaN left out), over lags up to a quarter of the record.
+// The integral time scale of x (s) over lags of about 0.25 s (the slow part matters here) up to a
+// quarter of the record; 0 where it has none.
 double IntegralTime(std::span<const double> x, double rate) {
-  double mean = 0.0;
-  std::size_t n = 0;
-  for (double v : x) {
-    if (std::isfinite(v)) mean += v, ++n;
-  }
-  if (n < 16) return 0.0;
-  mean /= static_cast<double>(n);
-  const auto acf = [&](std::size_t lag) {
-    double s = 0.0;
-    std::size_t m = 0;
-    for (std::size_t i = lag; i < x.size(); ++i) {
-      if (!std::isfinite(x[i]) || !std::isfinite(x[i - lag])) continue;
-      s += (x[i] - mean) * (x[i - lag] - mean);
-      ++m;
-    }
-    return m > 0 ? s / static_cast<double>(m) : 0.0;
-  };
-  const double c0 = acf(0);
-  if (!(c0 > 0.0)) return 0.0;
-  // Lags of about 0.25 s (the slow part matters here).
-  const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(rate / 4.0));
-  double sum = 0.5;
-  for (std::size_t lag = step; lag < x.size() / 4; lag += step) {
-    const double r = acf(lag) / c0;
-    if (r <= 0.0) break;
-    sum += r;
-  }
-  return sum * static_cast<double>(step) / rate;
+  signal::IntegralTimeOptions o;
+  o.lag_step = std::max<std::size_t>(1, static_cast<std::size_t>(rate / 4.0));
+  o.max_lag = x.size() / 4;
+  const double t = signal::IntegralTimeScale(x, rate, o);
+  return std::isfinite(t) ? t : 0.0;
 }
 
 // Standard error of the mean of the time-ordered samples of x (where side == which) by

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "probecal/core/atmosphere.hpp"
+#include "probecal/core/signal/correlation.hpp"
 
 namespace probecal::profile {
 namespace {
@@ -31,24 +32,6 @@ std::pair<double, double> MeanVariance(std::span<const double> x) {
   if (n < 2.0) return {kNaN, kNaN};
   const double m = s / n;
   return {m, std::max(0.0, s2 / n - m * m)};
-}
-
-// Integral time scale of x (zero mean, NaN as 0): the autocorrelation summed to its first zero
-// crossing (at most max_lag samples), divided by the rate.
-double IntegralTime(const std::vector<double>& x, double rate, std::size_t max_lag) {
-  const std::size_t n = x.size();
-  double r0 = 0.0;
-  for (double v : x) r0 += v * v;
-  if (!(r0 > 0.0)) return kNaN;
-  double sum = 0.5;  // trapezoid: half of rho(0)
-  for (std::size_t k = 1; k < std::min(max_lag, n / 2); ++k) {
-    double r = 0.0;
-    for (std::size_t i = 0; i + k < n; ++i) r += x[i] * x[i + k];
-    const double rho = r / r0 * static_cast<double>(n) / static_cast<double>(n - k);
-    if (rho <= 0.0) break;
-    sum += rho;
-  }
-  return sum / rate;
 }
 
 }  // namespace
@@ -155,7 +138,10 @@ Result<LevelStatistics> ComputeLevelStatistics(const flight::WindSeries& wind, c
   }
   std::vector<double> u1 = u[0];
   for (double& v : u1) v = std::isfinite(v) ? v : 0.0;
-  out.integral_length_m = IntegralTime(u1, rate, static_cast<std::size_t>(60.0 * rate)) * airspeed;
+  signal::IntegralTimeOptions integral;
+  integral.max_lag = static_cast<std::size_t>(60.0 * rate);
+  integral.remove_mean = false;  // u1 is the fluctuation about the level's mean
+  out.integral_length_m = signal::IntegralTimeScale(u1, rate, integral) * airspeed;
   // Eq. 17: eta = (nu^2 / (15 <(dU1/dx1)^2>))^(1/4), x1 along the path at the airspeed.
   double t_k = 288.15, p_pa = 101325.0;
   if (const auto [mt, vt] = MeanVariance(part(wind.air_temperature_k)); std::isfinite(mt)) {
