@@ -100,6 +100,24 @@ TEST(FlightChain, Issue24CorrectionLeavesABiasFreeFlightAlone) {
   }
 }
 
+TEST(FlightChain, Issue24DtThatDisagreesWithItsPartsIsHeld) {
+  // A bias-free laminar racetrack (seed 10 of the study): the whole segment's dt scan found a
+  // minimum at -0.25 s "at 4.4 sigma" while each of its three parts put dt at +2 ms, and it was
+  // applied. dt is held now, named as not determined against its parts, and the wind unchanged.
+  CaseSettings c;
+  c.scenario = Scenario::kRacetrack;
+  c.seed = 10;
+  c.reference_lag_s = 0.3;
+  c.correct = true;
+  const CaseResult r = RunFlightCase(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  Print(r);
+  EXPECT_FALSE(r.applied[bias::kDeltaT]);
+  EXPECT_NE(r.reasons[bias::kDeltaT].find("disjoint parts"), std::string::npos)
+      << r.reasons[bias::kDeltaT];
+  EXPECT_LE(r.correction_change_rms, 0.01);
+}
+
 TEST(FlightChain, Issue24CorrectionRecoversTheBiasesItApplies) {
   // Paper 000's biases on a laminar orbit, Table-1's on a turbulent one, the probe tied by its
   // true clock (the injected dt stays for the correction): every applied parameter within 3
