@@ -9,6 +9,7 @@ add_library(probecal_core
   src/delimited_text.cpp
   src/error.cpp
   src/file_io.cpp
+  src/file_buffer.cpp
   src/flow_angles.cpp
   src/local_surface.cpp
   src/polynomial_surface.cpp

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -23,10 +22,28 @@ Result<std::string> ReadFileBytes(const std::filesystem::path& path) {
     return std::unexpected(Error{
         ErrorCode::kIo, std::string("cannot open: ") + std::strerror(errno), path.string(), 0, -1});
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Straight into the string, sized from the file when it has a size (one byte more, so that a
+  // whole read already sees the end; a stringstream copied a 70 MB DAQ file twice), then on in
+  // chunks for whatever follows (pipes, /proc files, growing files).
+  std::string bytes;
+  const auto size = std::filesystem::is_regular_file(path, ec)
+                        ? std::filesystem::file_size(path, ec)
+                        : std::uintmax_t{0};
+  std::size_t used = 0;
+  std::size_t want = ec || size == 0 ? std::size_t{0} : static_cast<std::size_t>(size) + 1;
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  for (;;) {
+    if (want == 0) want = kChunk;
+    bytes.resize(used + want);
+    in.read(bytes.data() + used, static_cast<std::streamsize>(want));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    used += got;
+    if (got < want || in.eof()) break;
+    want = 0;
+  }
   if (in.bad()) return std::unexpected(Error{ErrorCode::kIo, "read error", path.string(), 0, -1});
-  return std::move(ss).str();
+  bytes.resize(used);
+  return bytes;
 }
 
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {

@@ -11,6 +11,7 @@ probecal_add_gtest(probecal_core_tests
     flow_angles_test.cpp
     hemisphere_probe_test.cpp
     local_surface_test.cpp
+    minimize_scalar_test.cpp
     probe_calibration_test.cpp
     statistics_test.cpp
     step_response_fit_test.cpp

@@ -1,5 +1,8 @@
 #include "probecal/core/file_io.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,6 +10,9 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <thread>
+
+#include "probecal/core/file_buffer.hpp"
 
 namespace probecal {
 namespace {
@@ -81,6 +87,57 @@ TEST(FileIo, ReadErrorsNameTheFile) {
   auto directory = ReadFileBytes(dir.path());
   ASSERT_FALSE(directory.has_value());
   EXPECT_EQ(directory.error().code, ErrorCode::kIo);
+}
+
+// Both whole-file readers give every byte of files of any size, of files whose size the kernel
+// does not report (/proc) and of pipes, and name the file in their errors.
+TEST(FileIo, BothReadersGiveEveryByteOfAnyFile) {
+  const TempDir dir;
+  std::mt19937 rng(24);
+  for (const std::size_t size : {std::size_t{0}, std::size_t{1}, std::size_t{4095},
+                                 std::size_t{1} << 20, (std::size_t{3} << 20) + 17}) {
+    std::string bytes(size, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng());
+    const fs::path file = dir.path() / ("f" + std::to_string(size));
+    ASSERT_TRUE(WriteFileAtomically(file, bytes).has_value());
+    auto a = ReadFileBytes(file);
+    ASSERT_TRUE(a.has_value()) << size;
+    EXPECT_EQ(*a, bytes) << size;
+    auto b = FileBuffer::Read(file);
+    ASSERT_TRUE(b.has_value()) << size;
+    EXPECT_EQ(b->view(), bytes) << size;
+    EXPECT_EQ(b->size(), size);
+  }
+  // Size 0 in stat, content when read.
+  auto a = ReadFileBytes("/proc/self/status");
+  auto b = FileBuffer::Read("/proc/self/status");
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  EXPECT_NE(a->find("Name:"), std::string::npos);
+  EXPECT_NE(b->view().find("Name:"), std::string_view::npos);
+  // A pipe: 2.5 MB written by another thread (more than the first buffer of 1 MB).
+  const fs::path fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big((std::size_t{5} << 19) + 3, 'p');
+  std::thread writer([&] {
+    std::ofstream out(fifo, std::ios::binary);
+    out << big;
+  });
+  auto piped = FileBuffer::Read(fifo);
+  writer.join();
+  ASSERT_TRUE(piped.has_value());
+  EXPECT_EQ(piped->view(), big);
+  // Moved, the buffer keeps its bytes and the source is empty.
+  FileBuffer moved = std::move(*piped);
+  EXPECT_EQ(moved.size(), big.size());
+  EXPECT_EQ(piped->size(), 0U);  // NOLINT(bugprone-use-after-move): asserting the moved-from state
+  // Errors name the file.
+  auto missing = FileBuffer::Read(dir.path() / "missing.csv");
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_EQ(missing.error().code, ErrorCode::kIo);
+  EXPECT_NE(missing.error().ToString().find("missing.csv"), std::string::npos);
+  auto directory = FileBuffer::Read(dir.path());
+  ASSERT_FALSE(directory.has_value());
+  EXPECT_NE(directory.error().message.find("directory"), std::string::npos);
 }
 
 TEST(FileIo, WriteIntoMissingDirectoryFailsCleanly) {

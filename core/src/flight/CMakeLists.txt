@@ -15,3 +15,6 @@ target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/log_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/truth_check.cpp
 )
+# The probe DAQ table is parsed on a second thread while the other streams are read.
+find_package(Threads REQUIRED)
+target_link_libraries(probecal_core PRIVATE Threads::Threads)

@@ -3,7 +3,7 @@
 // (about 50 ms, means of the squares) gives one row of the linear model
 //     |G|^2 = b x^2 + 2 G.W_k - c_k,     c_k = |W_k|^2 taken free,
 // with the wind W_k constant over window k; the offset (and drift) minimise the residual sum of
-// squares with b, W_k, c_k solved at every trial (variable projection). A scan, golden section
+// squares with b, W_k, c_k solved at every trial (variable projection). A scan, Brent's method
 // and Nelder-Mead find the minimum; its curvature, inflated by the residuals' lag-one
 // autocorrelation, gives the uncertainty.
 #include <nlopt.hpp>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "probecal/core/flight/clock_estimation.hpp"
+#include "probecal/core/minimize_scalar.hpp"
 #include "uniform_signal.hpp"
 
 namespace probecal::flight {
@@ -250,20 +251,8 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
   if (!std::isfinite(best_rss)) {
     return MakeError(ErrorCode::kNumerical, "airspeed tie: no offset fits the wind triangle");
   }
-  {
-    constexpr double kG = 0.6180339887498949;
-    double a = best - scan, b = best + scan;
-    double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
-    double f1 = tie.Rss(x1, d0), f2 = tie.Rss(x2, d0);
-    while (b - a > 1e-5) {
-      if (f1 < f2) {
-        b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Rss(x1, d0);
-      } else {
-        a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Rss(x2, d0);
-      }
-    }
-    best = 0.5 * (a + b);
-  }
+  best = numeric::BrentMinimum([&](double d) { return tie.Rss(d, d0); }, best - scan, best + scan,
+                               1e-5);
   const bool drift_free = !drift;
   double drift_ppm = d0;
   if (drift_free) {

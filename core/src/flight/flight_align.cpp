@@ -85,17 +85,24 @@ Result<AlignedFlight> AlignFlight(const FlightConfig& config, const FlightStream
     if (!r) return std::unexpected(r.error());
     resampler = std::move(*r);
   }
+  std::vector<std::span<const double>> channels_in;
+  std::vector<std::span<double>> channels_out;
   for (int h = 0; h < 6; ++h) {
     if (holes_in[h]->size() != daq.size()) continue;  // the optional reference
     if (resampler) {
       holes_out[h]->resize(probe_grid.size());
-      if (auto ok = resampler->Apply(daq.time_s, *holes_in[h], probe_grid, *holes_out[h]); !ok) {
-        return std::unexpected(ok.error());
-      }
+      channels_in.emplace_back(*holes_in[h]);
+      channels_out.emplace_back(*holes_out[h]);
     } else {
       auto r = Cubic(daq.time_s, *holes_in[h], probe_grid, 0.1);
       if (!r) return std::unexpected(r.error());
       *holes_out[h] = std::move(*r);
+    }
+  }
+  if (resampler) {
+    if (auto ok = resampler->ApplyChannels(daq.time_s, channels_in, probe_grid, channels_out);
+        !ok) {
+      return std::unexpected(ok.error());
     }
   }
   const StreamAlignment& how = config.alignment.probe_daq;

@@ -1,11 +1,13 @@
 // Reading the files of a FLIGHT.json into streams (flight_process.hpp, LoadFlightStreams). Each
 // reader is pure; this file adds the file names to errors and turns the readers' recoveries
 // (skipped bytes, dropped rows) into notes for the report.
+#include <future>
 #include <string>
+#include <system_error>
 
 #include "probecal/core/dataflash/autopilot.hpp"
 #include "probecal/core/dataflash/reader.hpp"
-#include "probecal/core/file_io.hpp"
+#include "probecal/core/file_buffer.hpp"
 #include "probecal/core/flight/flight_process.hpp"
 #include "probecal/core/instruments/imet_xq.hpp"
 #include "probecal/core/instruments/probe_daq.hpp"
@@ -26,9 +28,10 @@ Result<T> Named(Result<T> r, const std::filesystem::path& file) {
 }
 
 Result<AutopilotSeries> LoadAutopilot(const StreamFile& s, std::vector<std::string>& notes) {
-  auto bytes = ReadFileBytes(s.file);
-  if (!bytes) return std::unexpected(bytes.error());
-  auto log = s.format == "ulog" ? ulog::ReadULog(*bytes) : dataflash::ReadDataFlash(*bytes);
+  auto file = FileBuffer::Read(s.file);
+  if (!file) return std::unexpected(file.error());
+  const std::string_view bytes = file->view();
+  auto log = s.format == "ulog" ? ulog::ReadULog(bytes) : dataflash::ReadDataFlash(bytes);
   if (!log) return std::unexpected(log.error().At(Name(s.file)));
   const logs::LogDiagnostics& d = log->diagnostics;
   if (d.skipped_bytes || d.truncated_tail || d.dropouts) {
@@ -43,9 +46,10 @@ Result<AutopilotSeries> LoadAutopilot(const StreamFile& s, std::vector<std::stri
 }
 
 Result<InsSeries> LoadIns(const StreamFile& s, std::vector<std::string>& notes) {
-  auto bytes = ReadFileBytes(s.file);
-  if (!bytes) return std::unexpected(bytes.error());
-  auto r = instruments::ReadVn300Stream(*bytes);
+  auto file = FileBuffer::Read(s.file);
+  if (!file) return std::unexpected(file.error());
+  const std::string_view bytes = file->view();
+  auto r = instruments::ReadVn300Stream(bytes);
   if (!r) return std::unexpected(r.error().At(Name(s.file)));
   if (r->crc_failures || r->skipped_bytes || r->incomplete_packets || r->truncated_tail) {
     notes.push_back(Name(s.file) + ": " + std::to_string(r->packets) + " packets, " +
@@ -57,8 +61,9 @@ Result<InsSeries> LoadIns(const StreamFile& s, std::vector<std::string>& notes) 
 }
 
 Result<ProbeDaqSeries> LoadProbe(const ProbeDaqStream& s) {
-  auto bytes = ReadFileBytes(s.file);
-  if (!bytes) return std::unexpected(bytes.error());
+  auto file = FileBuffer::Read(s.file);
+  if (!file) return std::unexpected(file.error());
+  const std::string_view bytes = file->view();
   instruments::ProbeDaqReadOptions o;
   if (s.transducers) {
     instruments::TransducerMap map;
@@ -68,7 +73,7 @@ Result<ProbeDaqSeries> LoadProbe(const ProbeDaqStream& s) {
     }
     o.transducers = map;
   }
-  auto r = instruments::ReadProbeDaqFile(*bytes, o);
+  auto r = instruments::ReadProbeDaqFile(bytes, o);
   if (!r) return std::unexpected(r.error().At(Name(s.file)));
   if (r->units != s.units) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
@@ -82,9 +87,10 @@ Result<ProbeDaqSeries> LoadProbe(const ProbeDaqStream& s) {
 }
 
 Result<PtuSeries> LoadPtu(const StreamFile& s, std::vector<std::string>& notes) {
-  auto bytes = ReadFileBytes(s.file);
-  if (!bytes) return std::unexpected(bytes.error());
-  auto r = instruments::ReadImetXqDetailed(*bytes);
+  auto file = FileBuffer::Read(s.file);
+  if (!file) return std::unexpected(file.error());
+  const std::string_view bytes = file->view();
+  auto r = instruments::ReadImetXqDetailed(bytes);
   if (!r) return std::unexpected(r.error().At(Name(s.file)));
   if (r->no_fix_rows) {
     notes.push_back(Name(s.file) + ": dropped " + std::to_string(r->no_fix_rows) +
@@ -94,9 +100,10 @@ Result<PtuSeries> LoadPtu(const StreamFile& s, std::vector<std::string>& notes) 
 }
 
 Result<SonicSeries> LoadSonic(const StreamFile& s) {
-  auto bytes = ReadFileBytes(s.file);
-  if (!bytes) return std::unexpected(bytes.error());
-  return Named(instruments::ReadSonicCsv(*bytes), s.file);
+  auto file = FileBuffer::Read(s.file);
+  if (!file) return std::unexpected(file.error());
+  const std::string_view bytes = file->view();
+  return Named(instruments::ReadSonicCsv(bytes), s.file);
 }
 
 }  // namespace
@@ -106,6 +113,16 @@ Result<FlightStreams> LoadFlightStreams(const FlightConfig& config,
   if (auto ok = config.Validate(); !ok) return std::unexpected(ok.error());
   FlightStreams s;
   const auto cancelled = [] { return MakeError(ErrorCode::kCancelled, "cancelled"); };
+  // The probe DAQ (the largest file: a 20-minute 1 kHz table is 70 MB of text) is parsed on a
+  // second thread while this one reads the others; the readers are pure, so the streams are the
+  // same either way. Errors are reported in the same order as before: autopilot, INS, probe.
+  std::future<Result<ProbeDaqSeries>> probe_job;
+  try {
+    probe_job = std::async(std::launch::async, [&config] { return LoadProbe(config.probe_daq); });
+  } catch (const std::system_error&) {
+    probe_job =
+        std::async(std::launch::deferred, [&config] { return LoadProbe(config.probe_daq); });
+  }
   if (!ReportProgress(progress, 0.0, "reading the autopilot log")) return cancelled();
   auto ap = LoadAutopilot(config.autopilot, s.notes);
   if (!ap) return std::unexpected(ap.error());
@@ -114,12 +131,8 @@ Result<FlightStreams> LoadFlightStreams(const FlightConfig& config,
   auto ins = LoadIns(config.ins, s.notes);
   if (!ins) return std::unexpected(ins.error());
   s.ins = std::move(*ins);
-  if (!ReportProgress(progress, 0.3, "reading the probe DAQ")) return cancelled();
-  auto probe = LoadProbe(config.probe_daq);
-  if (!probe) return std::unexpected(probe.error());
-  s.probe = std::move(*probe);
   if (config.ptu.present()) {
-    if (!ReportProgress(progress, 0.85, "reading the PTU")) return cancelled();
+    if (!ReportProgress(progress, 0.3, "reading the PTU")) return cancelled();
     auto ptu = LoadPtu(config.ptu, s.notes);
     if (!ptu) return std::unexpected(ptu.error());
     s.ptu = std::move(*ptu);
@@ -129,6 +142,10 @@ Result<FlightStreams> LoadFlightStreams(const FlightConfig& config,
     if (!sonic) return std::unexpected(sonic.error());
     s.sonic = std::move(*sonic);
   }
+  if (!ReportProgress(progress, 0.4, "reading the probe DAQ")) return cancelled();
+  auto probe = probe_job.get();
+  if (!probe) return std::unexpected(probe.error());
+  s.probe = std::move(*probe);
   ReportProgress(progress, 1.0, "read");
   return s;
 }

@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "probecal/core/minimize_scalar.hpp"
 #include "uniform_signal.hpp"
 
 namespace probecal::flight::detail {
@@ -45,21 +46,22 @@ class LaggedSignal {
     const std::vector<double>& x = delayed_.empty() ? signal_.values() : delayed_;
     const double dt = signal_.dt();
     const std::size_t n = x.size();
-    if (tau <= 1e-9) {
-      z_ = x;
-    } else {
-      z_.resize(n);
-      z_[0] = x[0];
-      const double e = std::exp(-dt / tau);
-      const double g = tau / dt * (1.0 - e);
-      for (std::size_t i = 1; i < n; ++i) {
-        z_[i] = e * z_[i - 1] + (1.0 - g) * x[i] + (g - e) * x[i - 1];
-      }
-    }
+    z_.resize(n);
     integral_.resize(n);
+    z_[0] = x[0];
     integral_[0] = 0.0;
+    // The filter and its running integral in one pass (two independent recurrences).
+    const bool lagged = tau > 1e-9;
+    const double e = lagged ? std::exp(-dt / tau) : 0.0;
+    const double g = lagged ? tau / dt * (1.0 - e) : 0.0;
+    const double a = 1.0 - g, b = g - e;
+    double z = x[0], sum = 0.0;
     for (std::size_t i = 1; i < n; ++i) {
-      integral_[i] = integral_[i - 1] + 0.5 * dt * (z_[i] + z_[i - 1]);
+      const double next = lagged ? e * z + a * x[i] + b * x[i - 1] : x[i];
+      sum += 0.5 * dt * (next + z);
+      z = next;
+      z_[i] = z;
+      integral_[i] = sum;
     }
   }
 
@@ -153,24 +155,6 @@ class Problem {
   std::size_t skip_first_ = 0, skip_last_ = 0, stride_ = 1;
   std::vector<double> w_;
 };
-
-// Golden-section minimum of f on [a, b].
-template <class F>
-inline double Golden(F&& f, double a, double b, double tolerance) {
-  constexpr double kG = 0.6180339887498949;
-  double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
-  double f1 = f(x1), f2 = f(x2);
-  while (b - a > tolerance) {
-    if (f1 < f2) {
-      b = x2, x2 = x1, f2 = f1;
-      x1 = b - kG * (b - a), f1 = f(x1);
-    } else {
-      a = x1, x1 = x2, f1 = f2;
-      x2 = a + kG * (b - a), f2 = f(x2);
-    }
-  }
-  return 0.5 * (a + b);
-}
 
 struct Trial {
   Problem* problem;

@@ -5,10 +5,10 @@
 // mean), and t = s + offset + drift (s - centre). Offset, drift and tau minimise the residual with
 // scale and bias fitted at every trial (variable projection). First a scan of the offset on a
 // grid of tau (the lag and the offset trade against each other, so each tau has its own best
-// offset), then Nelder-Mead in all three. The offset's uncertainty is the largest of: the
-// covariance from the Jacobian of the residuals (inflated by their lag-one autocorrelation), the
-// spread of the tau profile's offsets weighted by their likelihood (near tau = 0 a lag is a shift
-// to first order), and a jackknife over eight blocks of records (slow errors).
+// offset), then nested one-dimensional searches of the three. The offset's uncertainty is the
+// largest of: the covariance from the Jacobian of the residuals (inflated by their lag-one
+// autocorrelation), the spread of the tau profile's offsets weighted by their likelihood (near tau
+// = 0 a lag is a shift to first order), and a jackknife over eight blocks of records (slow errors).
 #include <nlopt.hpp>
 
 #include <Eigen/Dense>
@@ -26,7 +26,6 @@
 namespace probecal::flight {
 namespace {
 
-using detail::Golden;
 using detail::LaggedSignal;
 using detail::Params;
 using detail::Problem;
@@ -128,6 +127,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
     }
   }
   const double step = std::clamp(width / 100.0, 0.002, 0.02);
+  const double scan_step = std::clamp(width / 50.0, 0.002, 0.05);
   Params best{initial_offset_s, o.drift_ppm.value_or(0.0), taus.front()};
   double best_rss = std::numeric_limits<double>::infinity();
   std::vector<double> profile(taus.size(), std::numeric_limits<double>::infinity());
@@ -135,9 +135,12 @@ Result<ReferenceResponseFit> FitReferenceResponse(
   for (std::size_t k = 0; k < taus.size(); ++k) {
     Params p{initial_offset_s, o.drift_ppm.value_or(0.0), taus[k]};
     double scan_best = std::numeric_limits<double>::infinity(), at = initial_offset_s;
-    // The scan only finds the basin: about 3000 records do (a 20-minute flight has 12 000).
+    // The scan only finds the basin: about 3000 records do (a 20-minute flight has 12 000), on
+    // a grid of a fiftieth of the width (the basin of an airspeed record averaged over 0.1 s is
+    // wider than 0.1 s), refined by Brent's method over the two grid steps around the best.
     problem.SetStride(problem.size() / 3000);
-    for (double d = initial_offset_s - width; d <= initial_offset_s + width + 1e-12; d += step) {
+    for (double d = initial_offset_s - width; d <= initial_offset_s + width + 1e-12;
+         d += scan_step) {
       p.offset = d;
       const double r = problem.Rss(p);
       if (r < scan_best) {
@@ -146,13 +149,13 @@ Result<ReferenceResponseFit> FitReferenceResponse(
       }
     }
     problem.SetStride(1);
-    p.offset = Golden(
+    p.offset = numeric::BrentMinimum(
         [&](double d) {
           Params q = p;
           q.offset = d;
           return problem.Rss(q);
         },
-        at - step, at + step, 1e-5);
+        at - scan_step, at + scan_step, 1e-5);
     profile[k] = problem.Rss(p);
     profile_offset[k] = p.offset;
     if (profile[k] < best_rss) {
@@ -165,14 +168,15 @@ Result<ReferenceResponseFit> FitReferenceResponse(
                      "reference response: the reference does not follow the signal (no positive "
                      "correlation near the guessed offset)");
   }
-  // 2. Nested golden sections: the lag outside (each trial filters the signal once), the offset
-  // inside (cheap: the filtered signal read at other times), the drift in between.
+  // 2. Nested one-dimensional searches (Brent's method): the lag outside (each trial filters the
+  // signal once), the offset inside (cheap: the filtered signal read at other times), the drift
+  // in between.
   const bool tau_free = !o.time_constant_s && o.max_time_constant_s > 0.0;
   const bool drift_free = !o.drift_ppm && o.max_drift_ppm > 0.0;
   const double half = std::max(2.0 * step, 0.005);
   const auto best_offset = [&](Params& p) {
     const double centre_offset = p.offset;
-    p.offset = Golden(
+    p.offset = numeric::BrentMinimum(
         [&](double d) {
           Params q = p;
           q.offset = d;
@@ -183,7 +187,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
   };
   const auto best_drift = [&](Params& p) {
     if (!drift_free) return;
-    p.drift_ppm = Golden(
+    p.drift_ppm = numeric::BrentMinimum(
         [&](double d) {
           Params q = p;
           q.drift_ppm = d;
@@ -193,7 +197,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
     best_offset(p);
   };
   const auto profile_tau = [&](Params& p, double lo, double hi, double tolerance = 1e-4) {
-    p.tau = Golden(
+    p.tau = numeric::BrentMinimum(
         [&](double tau) {
           Params q = p;
           q.tau = tau;

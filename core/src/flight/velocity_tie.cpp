@@ -1,7 +1,7 @@
 // A stream's clock from the velocities it shares with the reference (clock_estimation.hpp,
 // FitVelocityTie): the INS NED velocity, interpolated to each GPS fix time on the stream clock,
 // against the GPS velocity, a constant bias per axis free. The offset is scanned within the
-// search width, refined by golden section, then offset and drift by Gauss-Newton; the covariance
+// search width, refined by Brent's method, then offset and drift by Gauss-Newton; the covariance
 // from the Jacobian, inflated by the residuals' lag-one autocorrelation.
 #include <Eigen/Dense>
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "probecal/core/flight/clock_estimation.hpp"
+#include "probecal/core/minimize_scalar.hpp"
 #include "probecal/core/signal/resample.hpp"
 
 namespace probecal::flight {
@@ -161,7 +162,7 @@ Result<VelocityTieFit> FitVelocityTie(std::span<const double> ins_t, std::span<c
                             sd = Smoothed(ins_vd, half);
   Tie tie(ins_t, {sn, se, sd}, std::move(t), std::move(v), centre);
   const double d0 = drift.value_or(0.0);
-  // Scan, then golden section around the best.
+  // Scan, then Brent's method around the best.
   const double step = std::clamp(search_half_width_s / 200.0, 0.002, 0.05);
   double best = initial_offset_s, best_cost = std::numeric_limits<double>::infinity();
   for (double d = initial_offset_s - search_half_width_s;
@@ -175,20 +176,8 @@ Result<VelocityTieFit> FitVelocityTie(std::span<const double> ins_t, std::span<c
   if (!std::isfinite(best_cost)) {
     return MakeError(ErrorCode::kNumerical, "velocity tie: no offset with enough valid fixes");
   }
-  {
-    constexpr double kG = 0.6180339887498949;
-    double a = best - step, b = best + step;
-    double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
-    double f1 = tie.Cost(x1, d0), f2 = tie.Cost(x2, d0);
-    while (b - a > 1e-6) {
-      if (f1 < f2) {
-        b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Cost(x1, d0);
-      } else {
-        a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Cost(x2, d0);
-      }
-    }
-    best = 0.5 * (a + b);
-  }
+  best = numeric::BrentMinimum([&](double d) { return tie.Cost(d, d0); }, best - step, best + step,
+                               1e-6);
   // Gauss-Newton in (offset, drift) with the biases; numerical Jacobian.
   double offset = best, drift_ppm = d0;
   const bool drift_free = !drift;
@@ -246,18 +235,8 @@ Result<VelocityTieFit> FitVelocityTie(std::span<const double> ins_t, std::span<c
     std::vector<double> offsets;
     for (std::size_t k = 0; k < kGroups; ++k) {
       tie.Exclude(k * tie.size() / kGroups, (k + 1) * tie.size() / kGroups);
-      constexpr double kG = 0.6180339887498949;
-      double a = offset - half, b = offset + half;
-      double x1 = b - kG * (b - a), x2 = a + kG * (b - a);
-      double f1 = tie.Cost(x1, drift_ppm), f2 = tie.Cost(x2, drift_ppm);
-      while (b - a > 1e-6) {
-        if (f1 < f2) {
-          b = x2, x2 = x1, f2 = f1, x1 = b - kG * (b - a), f1 = tie.Cost(x1, drift_ppm);
-        } else {
-          a = x1, x1 = x2, f1 = f2, x2 = a + kG * (b - a), f2 = tie.Cost(x2, drift_ppm);
-        }
-      }
-      offsets.push_back(0.5 * (a + b));
+      offsets.push_back(numeric::BrentMinimum([&](double d) { return tie.Cost(d, drift_ppm); },
+                                              offset - half, offset + half, 1e-6));
     }
     tie.Include();
     double mean = 0.0, ss = 0.0;

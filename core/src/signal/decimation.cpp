@@ -146,14 +146,30 @@ Result<AntiAliasResampler> AntiAliasResampler::Create(const DecimationOptions& o
 
 Status AntiAliasResampler::Apply(std::span<const double> t_in, std::span<const double> x_in,
                                  std::span<const double> t_out, std::span<double> out) const {
+  const std::span<const double> x[] = {x_in};
+  const std::span<double> y[] = {out};
+  return ApplyChannels(t_in, x, t_out, y);
+}
+
+Status AntiAliasResampler::ApplyChannels(std::span<const double> t_in,
+                                         std::span<const std::span<const double>> x_in,
+                                         std::span<const double> t_out,
+                                         std::span<const std::span<double>> out) const {
   const Impl& m = *impl_;
   const std::size_t n = t_in.size();
-  if (x_in.size() != n) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     Str("decimation: ", n, " input times but ", x_in.size(), " values"));
+  if (out.size() != x_in.size()) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        Str("decimation: ", x_in.size(), " input channels but ", out.size(), " outputs"));
   }
-  if (out.size() != t_out.size()) {
-    return MakeError(ErrorCode::kInvalidArgument, "decimation: output span and t_out differ");
+  for (std::size_t c = 0; c < x_in.size(); ++c) {
+    if (x_in[c].size() != n) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       Str("decimation: ", n, " input times but ", x_in[c].size(), " values"));
+    }
+    if (out[c].size() != t_out.size()) {
+      return MakeError(ErrorCode::kInvalidArgument, "decimation: output span and t_out differ");
+    }
   }
   if (n < 2) return MakeError(ErrorCode::kInvalidArgument, "decimation: need two input samples");
   if (auto s = CheckIncreasingTimes(t_in, "t_in"); !s) return s;
@@ -178,66 +194,84 @@ Status AntiAliasResampler::Apply(std::span<const double> t_in, std::span<const d
                          1.0 / m.dt, " Hz (only ", nominal_steps, " of ", n - 1,
                          " steps are within 0.5-1.5 intervals)"));
   }
-
-  // Filter each run (odd reflection at both ends, NaN marked and zeroed).
   const std::size_t taps = m.design.taps.size();
   const std::size_t pad = m.half + kStencilMargin;
+  for (Run& run : runs) {
+    const std::size_t len = run.end - run.begin;
+    run.filtered = len >= taps && len > pad;  // too short to filter: stays NaN
+  }
+
+  // Where each output time falls: the filtered sample before it and the fraction of the step
+  // (found once for all channels; no stencil: -1).
+  std::vector<std::ptrdiff_t> at(t_out.size(), -1);
+  std::vector<double> frac(t_out.size(), 0.0);
+  {
+    detail::IntervalLocator locate(t_in);
+    std::size_t r = 0;
+    for (std::size_t i = 0; i < t_out.size(); ++i) {
+      const std::ptrdiff_t js = locate.Find(t_out[i]);
+      if (js < 0) continue;
+      auto j = static_cast<std::size_t>(js);
+      if (t_in[j + 1] - t_in[j] >= kGapFactor * m.dt) {  // inside a gap, or on the knot before it
+        if (t_out[i] != t_in[j] || j == 0 || t_in[j] - t_in[j - 1] >= kGapFactor * m.dt) continue;
+        --j;
+      }
+      if (j < runs[r].begin || j >= runs[r].end) {
+        auto it = std::upper_bound(runs.begin(), runs.end(), j,
+                                   [](std::size_t v, const Run& run) { return v < run.begin; });
+        r = static_cast<std::size_t>(it - runs.begin()) - 1;
+      }
+      const Run& run = runs[r];
+      if (!run.filtered) continue;
+      at[i] = static_cast<std::ptrdiff_t>(run.offset + kStencilMargin + (j - run.begin));
+      frac[i] = (t_out[i] - t_in[j]) / (t_in[j + 1] - t_in[j]);
+    }
+  }
+
+  // Each channel: filter each run (odd reflection at both ends, NaN marked and zeroed) into the
+  // filtered array, then evaluate at the output times. The work arrays serve every channel.
   std::vector<double> filtered(filtered_size, kNaN);
   std::vector<double> z, y;
   std::vector<std::uint32_t> bad_before;  // bad samples in z[0 .. q)
   FftwArray<double> in(m.fft.size()), block_out(m.fft.size());
   FftwArray<Complex> spec(m.fft.bins());
-  for (Run& run : runs) {
-    const std::size_t len = run.end - run.begin;
-    if (len < taps || len <= pad) continue;  // too short to filter: stays NaN
-    const std::size_t nz = len + 2 * pad;
-    z.resize(nz);
-    y.resize(nz);
-    bad_before.resize(nz + 1);
-    const double* x = x_in.data() + run.begin;
-    const double first = x[0], last = x[len - 1];
-    for (std::size_t k = 0; k < len; ++k) z[pad + k] = x[k];
-    for (std::size_t k = 0; k < pad; ++k) {
-      z[pad - 1 - k] = 2.0 * first - x[k + 1];
-      z[pad + len + k] = 2.0 * last - x[len - 2 - k];
+  for (std::size_t c = 0; c < x_in.size(); ++c) {
+    for (const Run& run : runs) {
+      if (!run.filtered) continue;
+      const std::size_t len = run.end - run.begin;
+      const std::size_t nz = len + 2 * pad;
+      z.resize(nz);
+      y.resize(nz);
+      bad_before.resize(nz + 1);
+      const double* x = x_in[c].data() + run.begin;
+      const double first = x[0], last = x[len - 1];
+      for (std::size_t k = 0; k < len; ++k) z[pad + k] = x[k];
+      for (std::size_t k = 0; k < pad; ++k) {
+        z[pad - 1 - k] = 2.0 * first - x[k + 1];
+        z[pad + len + k] = 2.0 * last - x[len - 2 - k];
+      }
+      bad_before[0] = 0;
+      for (std::size_t q = 0; q < nz; ++q) {
+        const bool bad = !std::isfinite(z[q]);
+        bad_before[q + 1] = bad_before[q] + (bad ? 1U : 0U);
+        if (bad) z[q] = 0.0;
+      }
+      m.Filter(z, y, in, spec, block_out);
+      // Run index j (-2 .. len+1) is padded index q = pad + j, its window [q - M, q + M].
+      for (std::size_t q = m.half; q < nz - m.half; ++q) {
+        const bool bad = bad_before[q + m.half + 1] != bad_before[q - m.half];
+        filtered[run.offset + (q - m.half)] = bad ? kNaN : y[q];
+      }
     }
-    bad_before[0] = 0;
-    for (std::size_t q = 0; q < nz; ++q) {
-      const bool bad = !std::isfinite(z[q]);
-      bad_before[q + 1] = bad_before[q] + (bad ? 1U : 0U);
-      if (bad) z[q] = 0.0;
+    const std::span<double> o = out[c];
+    for (std::size_t i = 0; i < t_out.size(); ++i) {
+      if (at[i] < 0) {
+        o[i] = kNaN;
+        continue;
+      }
+      const double* f = filtered.data() + at[i];
+      o[i] = CatmullRom(f[-1], f[0], f[1], f[2], frac[i]);
     }
-    m.Filter(z, y, in, spec, block_out);
-    // Run index j (-2 .. len+1) is padded index q = pad + j, its window [q - M, q + M].
-    for (std::size_t q = m.half; q < nz - m.half; ++q) {
-      const bool bad = bad_before[q + m.half + 1] != bad_before[q - m.half];
-      filtered[run.offset + (q - m.half)] = bad ? kNaN : y[q];
-    }
-    run.filtered = true;
-  }
-
-  // Evaluate at the output times.
-  detail::IntervalLocator locate(t_in);
-  std::size_t r = 0;
-  for (std::size_t i = 0; i < t_out.size(); ++i) {
-    const std::ptrdiff_t js = locate.Find(t_out[i]);
-    out[i] = kNaN;
-    if (js < 0) continue;
-    auto j = static_cast<std::size_t>(js);
-    if (t_in[j + 1] - t_in[j] >= kGapFactor * m.dt) {  // inside a gap, or on the knot before it
-      if (t_out[i] != t_in[j] || j == 0 || t_in[j] - t_in[j - 1] >= kGapFactor * m.dt) continue;
-      --j;
-    }
-    if (j < runs[r].begin || j >= runs[r].end) {
-      auto it = std::upper_bound(runs.begin(), runs.end(), j,
-                                 [](std::size_t v, const Run& run) { return v < run.begin; });
-      r = static_cast<std::size_t>(it - runs.begin()) - 1;
-    }
-    const Run& run = runs[r];
-    if (!run.filtered) continue;
-    const double* f = filtered.data() + run.offset + kStencilMargin + (j - run.begin);
-    const double u = (t_out[i] - t_in[j]) / (t_in[j + 1] - t_in[j]);
-    out[i] = CatmullRom(f[-1], f[0], f[1], f[2], u);
   }
   return {};
 }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "test_signals.hpp"
@@ -199,6 +200,46 @@ TEST_F(AntiAlias, OneResamplerServesSeveralChannels) {
     EXPECT_EQ(a[i], b[i]);
     EXPECT_NEAR(a[i], (*c)[i], 1e-9);
   }
+}
+
+TEST_F(AntiAlias, ChannelsTogetherEqualChannelsOneByOne) {
+  // Six channels on times with a gap and a run too short to filter, NaN in some channels only:
+  // the work arrays shared by the channels must carry nothing from one to the next.
+  std::vector<double> t;
+  for (std::size_t i = 0; i < t_in.size(); ++i) {
+    if ((i >= 5000 && i < 5050) || (i >= 5080 && i < 5100)) continue;  // 30-sample run between
+    t.push_back(t_in[i]);
+  }
+  std::vector<std::vector<double>> x(6);
+  for (std::size_t c = 0; c < x.size(); ++c) {
+    x[c] = Tone(t, 3.0 + 7.0 * static_cast<double>(c), 10.0 + static_cast<double>(c));
+    if (c % 2 == 0) x[c][2000 + 1000 * c] = NAN;
+  }
+  DecimationOptions options;
+  options.input_rate_hz = 1000.0;
+  auto resampler = AntiAliasResampler::Create(options);
+  ASSERT_TRUE(resampler);
+  std::vector<std::vector<double>> together(6, std::vector<double>(t_out.size()));
+  std::vector<std::span<const double>> in(x.begin(), x.end());
+  std::vector<std::span<double>> out(together.begin(), together.end());
+  ASSERT_TRUE(resampler->ApplyChannels(t, in, t_out, out));
+  for (std::size_t c = 0; c < x.size(); ++c) {
+    std::vector<double> alone(t_out.size());
+    ASSERT_TRUE(resampler->Apply(t, x[c], t_out, alone));
+    std::size_t nan = 0;
+    for (std::size_t i = 0; i < t_out.size(); ++i) {
+      if (std::isnan(alone[i])) {
+        ++nan;
+        EXPECT_TRUE(std::isnan(together[c][i])) << c << " " << i;
+      } else {
+        EXPECT_EQ(together[c][i], alone[i]) << c << " " << i;
+      }
+    }
+    EXPECT_GT(nan, c % 2 == 0 ? 30U : 10U) << c;  // the gap, the short run, the NaN
+  }
+  // Channels and outputs must pair up.
+  out.pop_back();
+  EXPECT_FALSE(resampler->ApplyChannels(t, in, t_out, out));
 }
 
 TEST_F(AntiAlias, ErrorsNameTheProblem) {

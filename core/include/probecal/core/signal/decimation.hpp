@@ -51,6 +51,11 @@ class AntiAliasResampler {
   // 1 / input_rate_hz. t_out in any order (increasing is the fast path).
   Status Apply(std::span<const double> t_in, std::span<const double> x_in,
                std::span<const double> t_out, std::span<double> out) const;
+  // Several channels on the same input and output times (the five holes and the reference of a
+  // probe DAQ): the times are checked and located once and the work arrays reused, the same
+  // values as one Apply per channel.
+  Status ApplyChannels(std::span<const double> t_in, std::span<const std::span<const double>> x_in,
+                       std::span<const double> t_out, std::span<const std::span<double>> out) const;
 
  private:
   AntiAliasResampler();
