@@ -1,6 +1,6 @@
 // The coarse clock offset by cross-correlation (flight_internal.hpp, CoarseLag): the signals of a
 // stream resampled onto the reference's uniform grid shifted by a guess, the lag of the
-// correlation peak refined by a golden-section search of the Pearson coefficient. Several
+// correlation peak refined by Brent's method on the Pearson coefficient. Several
 // signals (the three velocity axes) are laid end to end with gaps longer than the search so
 // each correlates only with its own counterpart.
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "flight_internal.hpp"
+#include "probecal/core/minimize_scalar.hpp"
 #include "probecal/core/signal/lag.hpp"
 #include "probecal/core/signal/resample.hpp"
 
@@ -119,27 +120,16 @@ Result<ClockOffset> CoarseLag(std::string stream, std::string what, const Coarse
     const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
     return n > 4 && va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : -2.0;
   };
-  double lo_l = lag->lag_s - dt, hi_l = lag->lag_s + dt;
-  constexpr double kGolden = 0.6180339887498949;
-  double x1 = hi_l - kGolden * (hi_l - lo_l), x2 = lo_l + kGolden * (hi_l - lo_l);
-  double f1 = pearson(x1), f2 = pearson(x2);
-  for (int it = 0; it < 40 && hi_l - lo_l > 1e-7; ++it) {
-    if (f1 > f2) {
-      hi_l = x2, x2 = x1, f2 = f1;
-      x1 = hi_l - kGolden * (hi_l - lo_l), f1 = pearson(x1);
-    } else {
-      lo_l = x1, x1 = x2, f1 = f2;
-      x2 = lo_l + kGolden * (hi_l - lo_l), f2 = pearson(x2);
-    }
-  }
+  const double refined = numeric::BrentMinimum([&](double l) { return -pearson(l); },
+                                               lag->lag_s - dt, lag->lag_s + dt, 1e-7);
   ClockOffset c;
   c.stream = std::move(stream);
   c.method = "correlate";
   c.signals = std::move(what);
-  c.lag_s = 0.5 * (lo_l + hi_l);
+  c.lag_s = refined;
   c.offset_s = *guess - c.lag_s;
   c.centre_s = 0.5 * (in.sig_t.front() + in.sig_t.back());
-  c.peak_correlation = std::max(f1, f2);
+  c.peak_correlation = pearson(refined);
   c.second_peak_correlation = lag->second_peak_correlation;
   c.second_peak_lag_s = lag->second_peak_lag_s;
   return c;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fftw_plan.hpp"
+#include "probecal/core/minimize_scalar.hpp"
 #include "text.hpp"
 
 namespace probecal::signal {
@@ -298,26 +299,10 @@ Result<LagEstimate> EstimateLag(std::span<const double> reference, std::span<con
   double tau = static_cast<double>(best) + ParabolicOffset(rho[best - 1], rho[best], rho[best + 1]);
   double peak = best_rho;
   {
-    constexpr double g = 0.6180339887498949;
-    double lo = static_cast<double>(best) - 1.0, hi = static_cast<double>(best) + 1.0;
-    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    double f1 = RhoAt(s, K, x1), f2 = RhoAt(s, K, x2);
-    for (int it = 0; it < 40 && hi - lo > 1e-6; ++it) {
-      if (f1 < f2) {
-        lo = x1;
-        x1 = x2;
-        f1 = f2;
-        x2 = lo + g * (hi - lo);
-        f2 = RhoAt(s, K, x2);
-      } else {
-        hi = x2;
-        x2 = x1;
-        f2 = f1;
-        x1 = hi - g * (hi - lo);
-        f1 = RhoAt(s, K, x1);
-      }
-    }
-    const double refined = 0.5 * (lo + hi), value = RhoAt(s, K, refined);
+    const double refined = numeric::GoldenSectionMinimum([&](double x) { return -RhoAt(s, K, x); },
+                                                         static_cast<double>(best) - 1.0,
+                                                         static_cast<double>(best) + 1.0, 1e-6);
+    const double value = RhoAt(s, K, refined);
     if (std::isfinite(value) && value >= best_rho) {
       tau = refined;
       peak = value;
