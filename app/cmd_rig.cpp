@@ -6,12 +6,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "probecal/core/delimited_text.hpp"
+#include "probecal/core/text_format.hpp"
 #include "probecal/core/units.hpp"
 #include "probecal/traverse/rig.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
@@ -21,9 +24,14 @@ namespace {
 
 using traverse::Rig;
 
+// Positions (and the flow angles from them) are null until the axes are homed: before the
+// reference run the controller's count is relative to wherever it started (issue 23).
 nlohmann::json StatusJson(const traverse::TraverseStatus& s) {
-  auto axis = [](const traverse::AxisStatus& a) {
-    return nlohmann::json{{"position_deg", a.position_deg},
+  const auto known = [](std::optional<double> v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  auto axis = [&](const traverse::AxisStatus& a) {
+    return nlohmann::json{{"position_deg", known(a.known_position_deg())},
                           {"position_steps", a.position_steps},
                           {"homed", a.homed},
                           {"moving", a.moving},
@@ -32,8 +40,10 @@ nlohmann::json StatusJson(const traverse::TraverseStatus& s) {
   };
   return {{"pitch", axis(s.pitch)},
           {"yaw", axis(s.yaw)},
-          {"alpha_deg", units::RadToDeg(s.flow.alpha_rad)},
-          {"beta_deg", units::RadToDeg(s.flow.beta_rad)},
+          {"alpha_deg", s.positions_known() ? nlohmann::json(units::RadToDeg(s.flow.alpha_rad))
+                                            : nlohmann::json(nullptr)},
+          {"beta_deg", s.positions_known() ? nlohmann::json(units::RadToDeg(s.flow.beta_rad))
+                                           : nlohmann::json(nullptr)},
           {"halted", s.halted}};
 }
 
@@ -70,17 +80,20 @@ void PrintSample(const nlohmann::json& j) {
 }
 
 void PrintStatus(const nlohmann::json& j) {
+  const auto degrees = [](const nlohmann::json& v) {
+    return v.is_null() ? std::string("  unknown    ") : FormatText("%9.3f deg", v.get<double>());
+  };
   for (const char* axis : {"pitch", "yaw"}) {
     const auto& a = j[axis];
-    std::printf("%-5s %9.3f deg  %8lld steps  %s%s%s%s\n", axis, a["position_deg"].get<double>(),
+    std::printf("%-5s %s  %8lld steps  %s%s%s%s\n", axis, degrees(a["position_deg"]).c_str(),
                 static_cast<long long>(a["position_steps"].get<std::int64_t>()),
                 a["homed"].get<bool>() ? "homed" : "NOT HOMED",
                 a["moving"].get<bool>() ? ", moving" : "",
                 a["limit_positive"].get<bool>() ? ", LIMIT+" : "",
                 a["limit_negative"].get<bool>() ? ", LIMIT-" : "");
   }
-  std::printf("flow  alpha %.3f deg  beta %.3f deg%s\n", j["alpha_deg"].get<double>(),
-              j["beta_deg"].get<double>(),
+  std::printf("flow  alpha %s  beta %s%s\n", degrees(j["alpha_deg"]).c_str(),
+              degrees(j["beta_deg"]).c_str(),
               j["halted"].get<bool>() ? "  (HALTED after a fault)" : "");
 }
 

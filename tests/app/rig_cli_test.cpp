@@ -65,6 +65,28 @@ TEST_F(Cli, RigRefusesToMoveBeforeHoming) {
   EXPECT_NE(r.err.find("not homed"), std::string::npos) << r.err;
 }
 
+// Issue 23: before homing no position is claimed: null in --json (and the flow angles with
+// them), "unknown" in the text, with the controller's raw count beside it.
+TEST_F(Cli, RigStatusBeforeHomingShowsNoPosition) {
+  const CommandResult j = Probecal("rig --config '" + kLabRig + "' --simulated --json status");
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto lines = JsonLines(j.out);
+  ASSERT_EQ(lines.size(), 1U) << j.out;
+  const auto& st = lines[0]["status"];
+  for (const char* axis : {"pitch", "yaw"}) {
+    EXPECT_FALSE(st[axis]["homed"].get<bool>());
+    EXPECT_TRUE(st[axis]["position_deg"].is_null()) << st.dump();
+    EXPECT_TRUE(st[axis]["position_steps"].is_number_integer());
+  }
+  EXPECT_TRUE(st["alpha_deg"].is_null());
+  EXPECT_TRUE(st["beta_deg"].is_null());
+  const CommandResult t = Probecal("rig --config '" + kLabRig + "' --simulated status");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("pitch   unknown"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("NOT HOMED"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("alpha   unknown"), std::string::npos) << t.out;
+}
+
 TEST_F(Cli, RigRefusesTargetsOutsideTheSoftLimits) {
   const CommandResult r = Probecal("rig --config '" + kLabRig + "' --simulated home move 40 0");
   EXPECT_NE(r.code, 0);

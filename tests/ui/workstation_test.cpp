@@ -180,9 +180,10 @@ class WorkstationTest : public QObject {
     QTest::mouseClick(Button(w.rigPanel(), "emergency_stop"), Qt::LeftButton);
     QVERIFY(w.rig()->session()->emergency_stop_latched());
     QVERIFY(jobs.wait(30000));
-    QCOMPARE(jobs.last().at(0).toString(), QStringLiteral("jog"));
-    QCOMPARE(jobs.last().at(1).toBool(), false);
-    QVERIFY(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop")));
+    // The killed jog first, then the kill the press sent as its own job (issue 23).
+    QCOMPARE(jobs.first().at(0).toString(), QStringLiteral("jog"));
+    QCOMPARE(jobs.first().at(1).toBool(), false);
+    QVERIFY(jobs.first().at(2).toString().contains(QStringLiteral("emergency stop")));
     // The Rig panel followed the jog while it ran: snapshots of the move in progress.
     int in_motion = 0;
     for (const auto& s : status) {
@@ -218,6 +219,17 @@ class WorkstationTest : public QObject {
              qPrintable(QStringLiteral("travelled %1 deg after the press").arg(travelled)));
     QVERIFY(sim->TrueStage().pitch_deg < start + 19.0);  // nowhere near the jog's target
 
+    // The press also sends the kill as its own job (issue 23); wait for it before going on.
+    auto killed_job = [&] {
+      for (const auto& j : jobs) {
+        if (j.at(0).toString() == QLatin1String(calibration::RigSession::kEmergencyStopJob)) {
+          return j.at(1).toBool();
+        }
+      }
+      return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(killed_job(), 30000);
+    QVERIFY(w.rig()->session()->Idle());
     // Latched: nothing moves; after release the traverse must be homed again.
     Click(w.rigPanel(), "jog_pitch_plus");
     QVERIFY(jobs.wait(30000));
@@ -240,6 +252,60 @@ class WorkstationTest : public QObject {
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
     QVERIFY(std::abs(sim->TrueStage().pitch_deg - (home.pitch_deg + 1.0)) < 0.05);
     QVERIFY(std::abs(sim->TrueStage().yaw_deg - home.yaw_deg) < 1e-9);
+  }
+
+  // Issue 23: the emergency stop pressed while the stage stands still kills the motors (its own
+  // job), unhomes both axes (the panel shows no position, no flow angles), and every move is
+  // refused with the first reason that applies; Home then shows the stage as it travels.
+  void EmergencyStopAtStandstillUnhomesAndNamesTheReason() {
+    ui::MainWindow w(dir_.filePath(QStringLiteral("estop-idle.db")));
+    w.show();
+    OpenConnectHome(w);
+    if (QTest::currentTestFailed()) return;
+    auto* flow = w.rigPanel()->findChild<QLabel*>(QStringLiteral("flow_angles"));
+    QVERIFY(flow != nullptr);
+    QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("alpha")), 5000);
+    QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
+    QTest::mouseClick(Button(w.rigPanel(), "emergency_stop"), Qt::LeftButton);
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(0).toString(),
+             QString::fromLatin1(calibration::RigSession::kEmergencyStopJob));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("unknown")), 5000);
+    const auto labels = w.rigPanel()->findChildren<QLabel*>();
+    const auto shows = [&](const QString& text) {
+      for (const QLabel* l : labels) {
+        if (l->text().contains(text)) return true;
+      }
+      return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(shows(QStringLiteral("unknown  NOT HOMED")), 5000);
+    Click(w.rigPanel(), "jog_yaw_plus");
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(1).toBool(), false);
+    QVERIFY2(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop latched")),
+             qPrintable(jobs.last().at(2).toString()));
+    Click(w.rigPanel(), "release_estop");
+    Click(w.rigPanel(), "jog_yaw_plus");
+    QVERIFY(jobs.wait(30000));
+    QCOMPARE(jobs.last().at(1).toBool(), false);
+    QVERIFY2(jobs.last().at(2).toString().contains(QStringLiteral("not homed")),
+             qPrintable(jobs.last().at(2).toString()));
+    QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
+    Click(w.rigPanel(), "home_rig");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    int homing = 0;
+    for (const auto& s : status) {
+      const auto snap = s.at(0).value<calibration::RigSnapshot>();
+      if (snap.in_motion && snap.job == "home" && snap.status) {
+        QVERIFY(!snap.status->positions_known());
+        ++homing;
+      }
+    }
+    QVERIFY2(homing >= 1, "the reference run was not shown while it ran");
+    QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("alpha")), 5000);
+    QVERIFY(shows(QStringLiteral("deg  homed")));
   }
 
   // The Probe library panel: add a probe, import a real Aeroprobe PCF file as its sweep, fit two

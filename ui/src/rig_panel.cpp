@@ -13,6 +13,7 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "probecal/core/units.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/plot_view.hpp"
 #include "probecal/ui/rig_controller.hpp"
@@ -21,9 +22,13 @@
 namespace probecal::ui {
 namespace {
 
+// Before homing (and after an emergency stop or a fault) the controller's count is relative to
+// wherever it started: no position is shown, only the raw count, labelled (issue 23).
 QString AxisText(const traverse::AxisStatus& a) {
-  QString s = QStringLiteral("%1 deg").arg(a.position_deg, 0, 'f', 3);
-  s += a.homed ? QStringLiteral("  homed") : QStringLiteral("  NOT HOMED");
+  QString s = a.known_position_deg()
+                  ? QStringLiteral("%1 deg  homed").arg(*a.known_position_deg(), 0, 'f', 3)
+                  : QStringLiteral("unknown  NOT HOMED  (controller count %1 steps)")
+                        .arg(static_cast<qlonglong>(a.position_steps));
   if (a.moving) s += QStringLiteral("  moving");
   if (a.limit_negative) s += QStringLiteral("  LIMIT -");
   if (a.limit_positive) s += QStringLiteral("  LIMIT +");
@@ -117,6 +122,14 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
     });
     ++row;
   }
+  flow_ = new QLabel(tr("-"), this);
+  flow_->setObjectName(QStringLiteral("flow_angles"));
+  flow_->setToolTip(
+      tr("The flow angles the probe sees at these stage angles (the rig's "
+         "kinematics)"));
+  grid->addWidget(new QLabel(tr("Flow angles"), this), row, 0, 1, 2);
+  grid->addWidget(flow_, row, 2, 1, 2);
+  ++row;
   state_ = new QLabel(this);
   grid->addWidget(state_, row, 0, 1, 4);
   layout->addWidget(motion);
@@ -155,7 +168,8 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   // Direct call (not queued): the session latches and cancels from this thread at once.
   connect(estop_, &QPushButton::pressed, this, [this] {
     if (rig_->session()) rig_->session()->EmergencyStop();
-    message_->setText(tr("EMERGENCY STOP latched: motors killed. Release, then home."));
+    message_->setText(
+        tr("EMERGENCY STOP latched: killing the motors; both axes unhomed. Release, then home."));
   });
   connect(release_, &QPushButton::clicked, this, [this] {
     if (rig_->session()) rig_->session()->ReleaseEmergencyStop();
@@ -227,6 +241,11 @@ void RigPanel::OnStatus(const calibration::RigSnapshot& s) {
   if (s.status) {
     pitch_->setText(AxisText(s.status->pitch));
     yaw_->setText(AxisText(s.status->yaw));
+    flow_->setText(s.status->positions_known()
+                       ? tr("alpha %1 deg   beta %2 deg")
+                             .arg(units::RadToDeg(s.status->flow.alpha_rad), 0, 'f', 3)
+                             .arg(units::RadToDeg(s.status->flow.beta_rad), 0, 'f', 3)
+                       : tr("unknown (home the traverse)"));
   }
   QString state = s.connected ? tr("connected") : tr("not connected");
   if (!s.job.empty()) state += tr("  |  running: %1").arg(QString::fromStdString(s.job));
@@ -236,7 +255,11 @@ void RigPanel::OnStatus(const calibration::RigSnapshot& s) {
 }
 
 void RigPanel::OnJobFinished(const QString& job, bool ok, const QString& message) {
-  if (ok) {
+  if (ok && job == QLatin1String(calibration::RigSession::kEmergencyStopJob)) {
+    message_->setText(
+        tr("EMERGENCY STOP latched: motors killed, both axes unhomed. Release, "
+           "then home."));
+  } else if (ok) {
     message_->setText(tr("%1: done").arg(job));
   } else {
     ShowError(tr("%1: %2").arg(job, message));

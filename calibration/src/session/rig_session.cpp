@@ -243,6 +243,13 @@ void RigSession::Abort() {
 void RigSession::EmergencyStop() {
   estop_->Trigger(clock_->Now());
   Abort();
+  // A move in progress is killed at its next poll; a traverse standing still gets the kill here,
+  // next on the device thread (after the cancelled job, if one runs). Both axes are unhomed by
+  // the press itself (EmergencyStop::presses), whatever reaches the controller.
+  if (connected_) {
+    Post(kEmergencyStopJob,
+         [this](std::stop_token) { return rig_->traverse->KillForEmergencyStop(); });
+  }
 }
 
 void RigSession::SetSimulationPace(double pace) {

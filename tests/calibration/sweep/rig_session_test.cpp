@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -68,7 +69,16 @@ TEST(RigSession, JogPublishesPositionsWhileTheStageMoves) {
       ASSERT_TRUE(outcome) << job;
     }
     ASSERT_FALSE(rec.snapshots.empty());
-    for (const auto& s : rec.snapshots) EXPECT_FALSE(s.in_motion);  // homing is not shown
+    // Issue 23: homing is shown as it runs, its positions unknown until both axes are homed.
+    std::size_t homing = 0;
+    for (const auto& s : rec.snapshots) {
+      if (!s.in_motion) continue;
+      ++homing;
+      EXPECT_EQ(s.job, "home");
+      ASSERT_TRUE(s.status.has_value());
+      EXPECT_FALSE(s.status->positions_known());
+    }
+    EXPECT_GT(homing, 5u);
     ASSERT_TRUE(rec.snapshots.back().status.has_value());
     start = rec.snapshots.back().status->pitch.position_deg;
     rec.snapshots.clear();
@@ -105,6 +115,76 @@ TEST(RigSession, JogPublishesPositionsWhileTheStageMoves) {
   ASSERT_TRUE(last.status.has_value());
   EXPECT_NEAR(last.status->pitch.position_deg, start + 10.0, 0.2);
 }
+
+// Issue 23: the emergency stop pressed at a stage standing still (VXM and GRBL simulators): the
+// kill reaches the controller (job "emergency stop"), both axes read unhomed with no position,
+// every move is refused with the latch as its reason, after release with the missing reference
+// run, and after a new Home the stage moves again.
+class RigSessionEstop : public ::testing::TestWithParam<traverse::ControllerKind> {};
+
+TEST_P(RigSessionEstop, PressedAtStandstillKillsUnhomesAndRefusesUntilHomed) {
+  Recorder rec;
+  RigSessionOptions o = Simulated();
+  o.rig = traverse::DefaultSimulatedRigConfig(GetParam(), traverse::ScannerKind::kDsa3217);
+  auto session = RigSession::Open(o, rec.Callbacks());
+  ASSERT_TRUE(session) << session.error().ToString();
+  RigSession& rig = **session;
+  rig.Connect();
+  rig.Home();
+  rig.Jog(StageAxis::kPitch, 5.0);
+  ASSERT_TRUE(rig.WaitIdle(std::chrono::seconds(120)));
+  const auto last_job = [&] {
+    std::lock_guard lock(rec.mutex);
+    return rec.jobs.back();
+  };
+  ASSERT_TRUE(last_job().second);
+  rig.EmergencyStop();
+  ASSERT_TRUE(rig.WaitIdle(std::chrono::seconds(60)));
+  {
+    auto [job, outcome] = last_job();
+    EXPECT_EQ(job, RigSession::kEmergencyStopJob);
+    EXPECT_TRUE(outcome) << outcome.error().ToString();
+  }
+  rig.Jog(StageAxis::kYaw, 1.0);
+  ASSERT_TRUE(rig.WaitIdle(std::chrono::seconds(60)));
+  {
+    auto [job, outcome] = last_job();
+    EXPECT_EQ(job, "jog");
+    ASSERT_FALSE(outcome);
+    EXPECT_NE(outcome.error().message.find("emergency stop latched"), std::string::npos)
+        << outcome.error().message;
+  }
+  {
+    std::lock_guard lock(rec.mutex);
+    ASSERT_TRUE(rec.snapshots.back().status.has_value());
+    EXPECT_TRUE(rec.snapshots.back().estop_latched);
+    EXPECT_FALSE(rec.snapshots.back().status->positions_known());
+  }
+  rig.ReleaseEmergencyStop();
+  rig.Jog(StageAxis::kYaw, 1.0);
+  ASSERT_TRUE(rig.WaitIdle(std::chrono::seconds(60)));
+  {
+    auto [job, outcome] = last_job();
+    ASSERT_FALSE(outcome);
+    EXPECT_NE(outcome.error().message.find("not homed"), std::string::npos)
+        << outcome.error().message;
+  }
+  rig.Home();
+  rig.Jog(StageAxis::kYaw, 1.0);
+  ASSERT_TRUE(rig.WaitIdle(std::chrono::seconds(120)));
+  {
+    auto [job, outcome] = last_job();
+    EXPECT_EQ(job, "jog");
+    EXPECT_TRUE(outcome) << outcome.error().ToString();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, RigSessionEstop,
+                         ::testing::Values(traverse::ControllerKind::kVxm,
+                                           traverse::ControllerKind::kGrbl),
+                         [](const auto& info) {
+                           return std::string(traverse::ToString(info.param));
+                         });
 
 }  // namespace
 }  // namespace probecal::calibration

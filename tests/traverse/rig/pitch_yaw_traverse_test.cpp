@@ -219,15 +219,103 @@ TEST(PitchYawTraverse, LatchedEmergencyStopKillsTheMoveAndRefusesUntilHomed) {
   EXPECT_TRUE(rig.traverse->MoveToStage({15.0, 0.0}));
 }
 
+// Issue 23: an emergency stop pressed while the stage stands still unhomes both axes (no move
+// needs to see it), KillForEmergencyStop sends the kill even then, and a refused move names the
+// first reason that applies: the latch, then (after release) the missing reference run.
+TEST(PitchYawTraverse, EmergencyStopAtStandstillUnhomesAndNamesTheFirstReason) {
+  Rig rig;
+  auto estop = std::make_shared<EmergencyStop>();
+  rig.traverse->SetEmergencyStop(estop);
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  ASSERT_TRUE(rig.traverse->MoveToStage({5.0, -3.0}));
+  estop->Trigger(rig.clock->Now());  // from the GUI thread: nothing runs on the traverse
+  auto st = rig.traverse->QueryStatus();
+  ASSERT_TRUE(st);
+  EXPECT_FALSE(st->pitch.homed);
+  EXPECT_FALSE(st->yaw.homed);
+  EXPECT_FALSE(st->positions_known());
+  EXPECT_FALSE(st->pitch.known_position_deg().has_value());
+  ASSERT_TRUE(rig.traverse->KillForEmergencyStop());
+  EXPECT_EQ(rig.fake->kills, 1);
+  EXPECT_TRUE(estop->killed_at().has_value());
+  for (int attempt = 0; attempt < 2; ++attempt) {  // latched: the latch, not "not homed"
+    auto r = rig.traverse->MoveToStage({6.0, -3.0});
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("emergency stop latched"), std::string::npos)
+        << r.error().message;
+    auto h = rig.traverse->Home();
+    ASSERT_FALSE(h);
+    EXPECT_NE(h.error().message.find("emergency stop latched"), std::string::npos);
+  }
+  estop->Release();
+  auto r = rig.traverse->MoveToStage({6.0, -3.0});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("not homed"), std::string::npos) << r.error().message;
+  ASSERT_TRUE(rig.traverse->Home());
+  st = rig.traverse->QueryStatus();
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->positions_known());
+  EXPECT_TRUE(rig.traverse->MoveToStage({6.0, -3.0}));
+  // A second press unhomes again (every press counts, not only the first).
+  estop->Trigger(rig.clock->Now());
+  estop->Release();
+  EXPECT_FALSE(rig.traverse->QueryStatus()->pitch.homed);
+  EXPECT_FALSE(rig.traverse->MoveToStage({7.0, -3.0}));
+}
+
+// Issue 23: pressed during the reference run, the run is killed and no position is claimed.
+TEST(PitchYawTraverse, EmergencyStopDuringHomeLeavesPositionsUnknown) {
+  Rig rig;
+  auto estop = std::make_shared<EmergencyStop>();
+  rig.traverse->SetEmergencyStop(estop);
+  std::vector<TraverseStatus> seen;
+  rig.traverse->SetMotionObserver([&](const TraverseStatus& s) { seen.push_back(s); });
+  ASSERT_TRUE(rig.traverse->Connect());
+  const Nanoseconds press = rig.clock->Now() + FromSeconds(0.7);
+  const int id = rig.clock->AddQuiescer([&] {
+    if (!estop->latched() && rig.clock->Now() >= press) estop->Trigger(rig.clock->Now());
+  });
+  auto h = rig.traverse->Home();
+  rig.clock->RemoveQuiescer(id);
+  ASSERT_FALSE(h);
+  EXPECT_NE(h.error().message.find("emergency stop"), std::string::npos) << h.error().message;
+  EXPECT_EQ(rig.fake->kills, 1);
+  EXPECT_FALSE(seen.empty());  // the run was shown while it ran
+  for (const TraverseStatus& s : seen) EXPECT_FALSE(s.positions_known());
+  auto st = rig.traverse->QueryStatus();
+  ASSERT_TRUE(st);
+  EXPECT_FALSE(st->pitch.moving);
+  EXPECT_FALSE(st->positions_known());
+}
+
 // Issue #8: the motion observer shows a move while it runs (the Rig panel's live positions):
-// one call per poll with both axes, the moving one advancing, none during the reference run.
+// one call per poll with both axes, the moving one advancing. Issue 23: the reference runs are
+// shown too (the display froze during Home), every axis unhomed, so no position known, until its
+// own run has ended.
 TEST(PitchYawTraverse, MotionObserverFollowsTheMoveWithBothAxes) {
   Rig rig;
   std::vector<TraverseStatus> seen;
   rig.traverse->SetMotionObserver([&](const TraverseStatus& s) { seen.push_back(s); });
   ASSERT_TRUE(rig.traverse->Connect());
   ASSERT_TRUE(rig.traverse->Home());
-  EXPECT_TRUE(seen.empty());  // reference runs are not shown
+  std::size_t homing_pitch = 0, homing_yaw = 0;
+  for (const TraverseStatus& s : seen) {
+    EXPECT_FALSE(s.positions_known());
+    if (s.pitch.moving) {
+      ++homing_pitch;
+      EXPECT_FALSE(s.pitch.homed || s.yaw.homed);  // pitch first, yaw after
+      EXPECT_FALSE(s.pitch.known_position_deg().has_value());
+    }
+    if (s.yaw.moving) {
+      ++homing_yaw;
+      EXPECT_TRUE(s.pitch.homed);
+      EXPECT_FALSE(s.yaw.homed);
+    }
+  }
+  EXPECT_GT(homing_pitch, 5u);
+  EXPECT_GT(homing_yaw, 5u);
+  seen.clear();
   ASSERT_TRUE(rig.traverse->MoveToStage({15.0, 5.0}));
   ASSERT_GT(seen.size(), 20u);  // 40 + 40 deg at 5 deg/s, polled every 50 ms
   std::size_t pitch_moving = 0;

@@ -84,12 +84,13 @@ Status Axis::Home(std::stop_token stop) {
   if (!st) return std::unexpected(st.error());
   if (!st->homed) return std::unexpected(Fault("reference run ended without the home switch"));
   homed_ = true;
+  homed_at_press_ = estop_ ? estop_->presses() : 0;
   return {};
 }
 
 Status Axis::MoveTo(double deg, std::stop_token stop) {
   if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
-  if (!homed_) {
+  if (!homed()) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
                                  "axis " + config_.name + ": not homed; home before moving",
                                  std::string(controller_->port()), 0, -1});
@@ -157,7 +158,7 @@ Status Axis::WaitForStandstill(std::int64_t target, double planned_s, int direct
       homed_ = false;
       return std::unexpected(st.error());
     }
-    if (observer_ && !homing) observer_(StatusFrom(*st));  // the last one stands still
+    if (observer_) observer_(StatusFrom(*st));  // the last one stands still
     if (st->fault_code != 0) {
       homed_ = false;
       return std::unexpected(
@@ -240,7 +241,7 @@ AxisStatus Axis::StatusFrom(const MotorStatus& st) const {
   a.position_steps = st.position_steps;
   a.position_deg = DegreesFor(st.position_steps);
   a.moving = st.moving;
-  a.homed = homed_ && st.homed;
+  a.homed = homed() && st.homed;
   a.limit_positive = st.limit_positive;
   a.limit_negative = st.limit_negative;
   return a;

@@ -47,6 +47,13 @@ Status PitchYawTraverse::Guard(Status outcome) {
   return std::unexpected(reported);
 }
 
+Status PitchYawTraverse::RefuseIfEmergencyStopped() const {
+  if (!estop_ || !estop_->latched()) return {};
+  return std::unexpected(Error{ErrorCode::kCancelled,
+                               "emergency stop latched; release it, then home the traverse",
+                               std::string(controller_->port()), 0, -1});
+}
+
 Status PitchYawTraverse::RefuseIfHalted() const {
   if (!halt_) return {};
   return std::unexpected(
@@ -56,14 +63,23 @@ Status PitchYawTraverse::RefuseIfHalted() const {
 }
 
 Status PitchYawTraverse::Home(std::stop_token stop) {
+  if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   halt_.reset();
   last_pitch_.reset();  // step counts before the reference run mean nothing after it
   last_yaw_.reset();
+  // The observer shows both axes during the reference runs too (each unhomed until its own ends).
+  if (observer_) (void)QueryStatus();
   if (auto ok = pitch_.Home(stop); !ok) return Guard(ok);
-  return Guard(yaw_.Home(stop));
+  if (observer_) {  // pitch as it now is (homed) while yaw's run is shown
+    if (auto p = pitch_.QueryStatus()) last_pitch_ = *p;
+  }
+  if (auto ok = yaw_.Home(stop); !ok) return Guard(ok);
+  if (observer_) (void)QueryStatus();
+  return {};
 }
 
 Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token stop) {
+  if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   if (auto ok = RefuseIfHalted(); !ok) return ok;
   if (!pitch_.homed() || !yaw_.homed()) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
@@ -88,6 +104,23 @@ void PitchYawTraverse::SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) {
   estop_ = estop;
   pitch_.SetEmergencyStop(estop);
   yaw_.SetEmergencyStop(std::move(estop));
+}
+
+Status PitchYawTraverse::KillForEmergencyStop() {
+  pitch_.MarkUnhomed();
+  yaw_.MarkUnhomed();
+  last_pitch_.reset();
+  last_yaw_.reset();
+  auto ok = controller_->Kill();
+  if (ok && estop_) estop_->NoteKill(clock_->Now());
+  if (!ok) {
+    Error e = ok.error();
+    if (e.file.empty()) e.file = std::string(controller_->port());
+    e.message =
+        "emergency stop: the kill command failed (" + e.message + "); switch the motor power off";
+    return std::unexpected(e);
+  }
+  return {};
 }
 
 void PitchYawTraverse::SetMotionObserver(MotionObserver observer) {

@@ -97,8 +97,11 @@ class RigSession {
   void ResumeSweep();
   void Abort();  // the job in progress (decelerating stop) and every queued job
   // Latches the emergency stop: the move in progress is killed at its next poll, the job and
-  // the queue are cancelled, and nothing moves until ReleaseEmergencyStop (then home again).
+  // the queue are cancelled, the controller is sent its kill command even when nothing moves
+  // (job kEmergencyStopJob), both axes are unhomed, and nothing moves until ReleaseEmergencyStop
+  // and a new Home.
   void EmergencyStop();
+  static constexpr const char* kEmergencyStopJob = "emergency stop";
   void ReleaseEmergencyStop();
   [[nodiscard]] bool emergency_stop_latched() const { return estop_->latched(); }
 

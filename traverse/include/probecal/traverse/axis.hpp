@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string>
 
@@ -43,12 +44,19 @@ struct AxisConfig {
 };
 
 struct AxisStatus {
+  // The stage reading from the controller's step count. Before the axis is homed (and after an
+  // emergency stop or a fault) the count is relative to wherever the controller started, so the
+  // reading is not a position: show it as unknown (known_position_deg()).
   double position_deg = 0.0;
   std::int64_t position_steps = 0;
   bool moving = false;
   bool homed = false;
   bool limit_positive = false;
   bool limit_negative = false;
+
+  [[nodiscard]] std::optional<double> known_position_deg() const {
+    return homed ? std::optional<double>(position_deg) : std::nullopt;
+  }
 };
 
 class Axis {
@@ -69,12 +77,15 @@ class Axis {
   // already, nothing moves and nothing is refused.
   Status MoveTo(double deg, std::stop_token stop = {});
   Result<AxisStatus> QueryStatus();
-  [[nodiscard]] bool homed() const { return homed_; }
+  // Homed, and no emergency stop pressed since.
+  [[nodiscard]] bool homed() const {
+    return homed_ && (!estop_ || estop_->presses() == homed_at_press_);
+  }
   void MarkUnhomed() { homed_ = false; }
   // The emergency stop this axis obeys (emergency_stop.hpp); none by default.
   void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop) { estop_ = std::move(estop); }
-  // Called with the axis' status at every poll of a move (not of a reference run, whose step
-  // count means nothing yet), on the thread that moves it; none by default.
+  // Called with the axis' status at every poll of a move or a reference run (during which it is
+  // not homed, so its reading is no position yet), on the thread that moves it; none by default.
   void SetMotionObserver(std::function<void(const AxisStatus&)> observer) {
     observer_ = std::move(observer);
   }
@@ -98,6 +109,7 @@ class Axis {
   MotionController* controller_;
   std::shared_ptr<Clock> clock_;
   bool homed_ = false;
+  std::uint64_t homed_at_press_ = 0;  // the emergency stop's presses() when homed
   std::shared_ptr<EmergencyStop> estop_;
   std::function<void(const AxisStatus&)> observer_;
 };

@@ -3,6 +3,8 @@
 // kills the motors (immediate stop, no deceleration ramp; the step count is no longer trusted,
 // so both axes become unhomed) instead of the decelerating stop of an abort. While latched, every
 // move and reference run is refused; Release() re-arms the rig, and the traverse must be homed.
+// Every press counts (presses()): an axis homed before the latest press is unhomed whether or not
+// a move was running to see it (issue 23: an e-stop pressed at standstill left both axes homed).
 #pragma once
 
 #include <atomic>
@@ -19,8 +21,11 @@ class EmergencyStop {
   void Trigger(Nanoseconds at = Nanoseconds{0}) {
     killed_at_ns_.store(kNever, std::memory_order_relaxed);
     triggered_at_ns_.store(at.count(), std::memory_order_relaxed);
+    presses_.fetch_add(1, std::memory_order_acq_rel);
     latched_.store(true, std::memory_order_release);
   }
+  // How many times it has been pressed (an axis remembers the count it was homed at).
+  [[nodiscard]] std::uint64_t presses() const { return presses_.load(std::memory_order_acquire); }
   [[nodiscard]] Nanoseconds triggered_at() const {
     return Nanoseconds{triggered_at_ns_.load(std::memory_order_acquire)};
   }
@@ -41,6 +46,7 @@ class EmergencyStop {
  private:
   static constexpr std::int64_t kNever = INT64_MIN;
   std::atomic<bool> latched_{false};
+  std::atomic<std::uint64_t> presses_{0};
   std::atomic<std::int64_t> killed_at_ns_{kNever};
   std::atomic<std::int64_t> triggered_at_ns_{0};
 };

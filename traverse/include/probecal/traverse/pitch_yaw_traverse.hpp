@@ -5,7 +5,10 @@
 //    stops both axes, marks both unhomed (their step counts can no longer be trusted) and is
 //    returned once, with the port named; later moves are refused until the traverse is homed;
 //  - Stop requests (std::stop_token) decelerate the move in progress; with the emergency stop
-//    latched they kill it (see emergency_stop.hpp).
+//    latched they kill it (see emergency_stop.hpp), and KillForEmergencyStop kills the motors
+//    of a traverse standing still;
+//  - a refused move gives the first reason that applies: the emergency stop latched, then a
+//    halt after a fault, then the axes not homed.
 // Axes move one after the other (pitch, then yaw), so a fault always concerns one known move.
 #pragma once
 
@@ -34,8 +37,10 @@ struct TraverseConfig {
 struct TraverseStatus {
   AxisStatus pitch;
   AxisStatus yaw;
-  FlowAngles flow;      // of the probe at the current stage angles
+  FlowAngles flow;      // of the probe at the current stage angles (unknown unless both homed)
   bool halted = false;  // a fault happened; home to continue
+
+  [[nodiscard]] bool positions_known() const { return pitch.homed && yaw.homed; }
 };
 
 class PitchYawTraverse {
@@ -57,9 +62,12 @@ class PitchYawTraverse {
   // The operator's emergency stop (emergency_stop.hpp): while latched, a move in progress is
   // killed at its next poll and new moves are refused; afterwards both axes need homing.
   void SetEmergencyStop(std::shared_ptr<EmergencyStop> estop);
-  // Called at every poll of a move (about every poll_interval_s) with both axes: the one moving
-  // as just polled, the other as last seen (a move, or QueryStatus). Nothing is called before
-  // both axes have been seen once, nor during reference runs. Runs on the moving thread.
+  // The press of the emergency stop at a traverse that may be standing still: the controller's
+  // kill (sent whether or not anything moves), both axes unhomed, the kill time noted.
+  Status KillForEmergencyStop();
+  // Called at every poll of a move or a reference run (about every poll_interval_s) with both
+  // axes: the one moving as just polled, the other as last seen (a move, or QueryStatus). Nothing
+  // is called before both axes have been seen once. Runs on the moving thread.
   using MotionObserver = std::function<void(const TraverseStatus&)>;
   void SetMotionObserver(MotionObserver observer);
   Result<TraverseStatus> QueryStatus();
@@ -71,6 +79,8 @@ class PitchYawTraverse {
  private:
   // Applies the fault rules to the outcome of an operation.
   Status Guard(Status outcome);
+  // The first reason a move or reference run may not start (emergency stop, then halt).
+  Status RefuseIfEmergencyStopped() const;
   Status RefuseIfHalted() const;
   // Records an axis' status and passes both to the observer.
   void Observe(const AxisStatus& status, bool is_pitch);

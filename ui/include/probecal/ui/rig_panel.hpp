@@ -57,6 +57,7 @@ class RigPanel : public QWidget {
   QDoubleSpinBox* jog_step_;
   QLabel* pitch_;
   QLabel* yaw_;
+  QLabel* flow_;
   QLabel* state_;
   QLabel* message_;
   QPushButton* estop_;
