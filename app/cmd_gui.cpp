@@ -1,8 +1,10 @@
-// `probecal` with no command (or `probecal gui [--db LIBRARY.db]`): the desktop workstation.
+// `probecal` with no command (or `probecal gui [--db LIBRARY.db] [--rig RIG.json]`): the desktop
+// workstation.
 // Needs a display (X11/Wayland) or QT_QPA_PLATFORM=offscreen; without either it says so and
 // exits instead of aborting inside Qt.
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFileInfo>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +13,7 @@
 #include "commands.hpp"
 #include "gui_tour.hpp"
 #include "probecal/ui/main_window.hpp"
+#include "probecal/ui/rig_panel.hpp"
 
 namespace probecal::app {
 
@@ -42,6 +45,10 @@ int RunGui(int argc, char** argv) {
   parser.setApplicationDescription(QStringLiteral("The probecal workstation (Qt GUI)."));
   parser.addOption({QStringLiteral("db"), QStringLiteral("Probe library (SQLite)."),
                     QStringLiteral("LIBRARY.db")});
+  parser.addOption({QStringLiteral("rig"),
+                    QStringLiteral("Rig configuration to open in the Rig panel (the real rig it "
+                                   "describes, not the simulator)."),
+                    QStringLiteral("RIG.json")});
   parser.addOption({QStringLiteral("tour"),
                     QStringLiteral("Drive a session on the simulated rig and save a screenshot of "
                                    "each panel into DIR, then quit."),
@@ -59,6 +66,14 @@ int RunGui(int argc, char** argv) {
                       parser.value(QStringLiteral("plan")), parser.value(QStringLiteral("flight")));
   }
   ui::MainWindow window(parser.value(QStringLiteral("db")));
+  if (parser.isSet(QStringLiteral("rig"))) {
+    const QString rig = parser.value(QStringLiteral("rig"));
+    if (!QFileInfo(rig).isFile()) {
+      std::fprintf(stderr, "probecal gui: --rig %s: no such file\n", qPrintable(rig));
+      return kExitBadInput;
+    }
+    window.rigPanel()->setConfigPath(QFileInfo(rig).absoluteFilePath());  // unticks Simulated
+  }
   window.show();
   return QApplication::exec();
 }

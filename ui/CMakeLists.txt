@@ -7,6 +7,7 @@ add_library(probecal_ui
   src/live_trace_plot.cpp
   src/rig_controller.cpp
   src/rig_panel.cpp
+  src/stage_target_form.cpp
   src/sweep_panel.cpp
   src/sweep_panel_run.cpp
   src/sweep_panel_plots.cpp
@@ -23,6 +24,7 @@ add_library(probecal_ui
   include/probecal/ui/live_trace_plot.hpp
   include/probecal/ui/rig_controller.hpp
   include/probecal/ui/rig_panel.hpp
+  include/probecal/ui/stage_target_form.hpp
   include/probecal/ui/sweep_panel.hpp
   include/probecal/ui/fit_panel.hpp
   include/probecal/ui/probe_library_panel.hpp

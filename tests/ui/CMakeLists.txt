@@ -10,3 +10,14 @@ add_test(NAME Ui.Workstation COMMAND probecal_ui_tests)
 set_tests_properties(Ui.Workstation PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QT_QPA_FONTDIR=/usr/share/fonts/truetype/dejavu"
   TIMEOUT 600)
+
+# Issue 23: the Rig panel at a real rig (configuration vs simulated, layout, move-to, Ctrl+Q).
+add_executable(probecal_rig_panel_tests rig_panel_test.cpp)
+set_target_properties(probecal_rig_panel_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(probecal_rig_panel_tests PRIVATE probecal::ui probecal::calibration Qt6::Test)
+target_compile_definitions(probecal_rig_panel_tests PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+probecal_target_defaults(probecal_rig_panel_tests)
+add_test(NAME Ui.RigPanel COMMAND probecal_rig_panel_tests)
+set_tests_properties(Ui.RigPanel PROPERTIES
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QT_QPA_FONTDIR=/usr/share/fonts/truetype/dejavu"
+  TIMEOUT 600)

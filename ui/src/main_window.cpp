@@ -1,6 +1,9 @@
 #include "probecal/ui/main_window.hpp"
 
+#include <QAction>
 #include <QCloseEvent>
+#include <QLabel>
+#include <QMenuBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -52,8 +55,31 @@ MainWindow::MainWindow(const QString& store_path, QWidget* parent) : QMainWindow
     sweep_panel_->setProbeName(probe);
     fit_panel_->setProbeName(probe);
   }
-  connect(rig_panel_, &RigPanel::rigOpened, this,
-          [this](const QString& name) { statusBar()->showMessage(tr("rig %1 open").arg(name)); });
+  // File > Quit (Ctrl+Q) closes as the window's close button does: settings saved, the job in
+  // progress stopped, the device thread joined.
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  // Ctrl+Q everywhere (the platform's Quit key, which some platforms leave empty, as well).
+  QList<QKeySequence> keys{QKeySequence(Qt::CTRL | Qt::Key_Q)};
+  const QKeySequence platform(QKeySequence::Quit);
+  if (!platform.isEmpty() && platform != keys.front()) keys.push_back(platform);
+  quit->setShortcuts(keys);
+  quit->setObjectName(QStringLiteral("quit_action"));
+  // A simulated rig is unmistakable: the title bar and a permanent badge in the status bar.
+  simulated_badge_ = new QLabel(tr(" SIMULATED RIG "), this);
+  simulated_badge_->setObjectName(QStringLiteral("simulated_status"));
+  simulated_badge_->setStyleSheet(
+      QStringLiteral("QLabel { background: #f0c000; color: black; font-weight: bold; }"));
+  simulated_badge_->setVisible(false);
+  statusBar()->addPermanentWidget(simulated_badge_);
+  connect(rig_panel_, &RigPanel::rigOpened, this, [this](const QString& name, bool simulated) {
+    statusBar()->showMessage(simulated
+                                 ? tr("%1 open (virtual time; no hardware is touched)").arg(name)
+                                 : tr("rig %1 open").arg(name));
+    simulated_badge_->setVisible(simulated);
+    setWindowTitle(simulated ? tr("probecal - %1 - SIMULATED RIG").arg(store_path_)
+                             : tr("probecal - %1").arg(store_path_));
+  });
   connect(sweep_panel_, &SweepPanel::sweepFinished, this, [this](qint64 id, bool complete) {
     statusBar()->showMessage(complete ? tr("sweep %1 complete").arg(id)
                                       : tr("sweep %1 did not complete").arg(id));

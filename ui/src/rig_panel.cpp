@@ -11,16 +11,25 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSettings>
 #include <QVBoxLayout>
 
 #include "probecal/core/units.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "probecal/ui/plot_view.hpp"
 #include "probecal/ui/rig_controller.hpp"
+#include "probecal/ui/stage_target_form.hpp"
 #include "widget_support.hpp"
 
 namespace probecal::ui {
 namespace {
+
+// Hidden, a widget keeps its place in the layout, so what is around it does not move.
+void RetainSizeWhenHidden(QWidget* w) {
+  QSizePolicy p = w->sizePolicy();
+  p.setRetainSizeWhenHidden(true);
+  w->setSizePolicy(p);
+}
 
 // Before homing (and after an emergency stop or a fault) the controller's count is relative to
 // wherever it started: no position is shown, only the raw count, labelled (issue 23).
@@ -46,6 +55,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   first_start_->setWordWrap(true);
   first_start_->setVisible(false);
   first_start_->setObjectName(QStringLiteral("first_start_hint"));
+  RetainSizeWhenHidden(first_start_);  // the panel must not move when Open hides it (issue 23)
   layout->addWidget(first_start_);
 
   auto* open_box = new QGroupBox(tr("Rig"), this);
@@ -67,6 +77,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   badge_->setStyleSheet(QStringLiteral(
       "QLabel { background: #f0c000; color: black; font-weight: bold; padding: 2px 8px; }"));
   badge_->setVisible(false);
+  RetainSizeWhenHidden(badge_);
   sim_speed_ = new QComboBox(this);
   sim_speed_->setObjectName(QStringLiteral("sim_speed"));
   sim_speed_->addItem(tr("as fast as possible"), 0.0);
@@ -90,7 +101,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   jog_step_ = new QDoubleSpinBox(this);
   jog_step_->setObjectName(QStringLiteral("jog_step"));
   jog_step_->setRange(0.01, 20.0);
-  jog_step_->setValue(1.0);
+  jog_step_->setValue(QSettings().value(QStringLiteral("rig/jog_step"), 1.0).toDouble());
   jog_step_->setSuffix(tr(" deg"));
   grid->addWidget(connect_, 0, 0);
   grid->addWidget(home_, 0, 1);
@@ -112,6 +123,8 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
     plus->setObjectName(QStringLiteral("jog_%1_plus").arg(QString::fromLatin1(a.name).toLower()));
     grid->addWidget(minus, row, 0);
     grid->addWidget(plus, row, 1);
+    motion_buttons_.push_back(minus);
+    motion_buttons_.push_back(plus);
     grid->addWidget(a.label, row, 2, 1, 2);
     const auto axis = a.axis;
     connect(minus, &QPushButton::clicked, this, [this, axis] {
@@ -133,6 +146,13 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   state_ = new QLabel(this);
   grid->addWidget(state_, row, 0, 1, 4);
   layout->addWidget(motion);
+  target_ = new StageTargetForm(this);
+  layout->addWidget(target_);
+  pressures_ = new QLabel(
+      tr("pressures: none yet (P1..P5 and q of the last sample appear while the rig samples)"),
+      this);
+  pressures_->setObjectName(QStringLiteral("live_pressures"));
+  layout->addWidget(pressures_);
 
   auto* stop_row = new QHBoxLayout;
   estop_ = new QPushButton(tr("EMERGENCY STOP"), this);
@@ -153,9 +173,37 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   connect(browse, &QPushButton::clicked, this, [this] {
     const QString path =
         OpenFileName(this, tr("Rig configuration"), tr("Rig configuration (*.json)"));
-    if (!path.isEmpty()) config_path_->setText(path);
+    if (!path.isEmpty()) {
+      config_path_->setText(path);
+      simulated_->setChecked(false);
+    }
   });
   connect(open_, &QPushButton::clicked, this, [this] { openRig(); });
+  // A configuration file chosen means the real rig it describes (issue 23: the box stayed ticked
+  // and Open started the simulator instead).
+  connect(config_path_, &QLineEdit::textEdited, this, [this](const QString& text) {
+    if (!text.isEmpty()) simulated_->setChecked(false);
+  });
+  connect(jog_step_, &QDoubleSpinBox::valueChanged, this,
+          [](double v) { QSettings().setValue(QStringLiteral("rig/jog_step"), v); });
+  connect(target_, &StageTargetForm::moveRequested, this, [this](bool flow, double a, double b) {
+    if (!rig_->session()) return;
+    if (flow) {
+      rig_->session()->MoveToFlow(a, b);
+    } else {
+      rig_->session()->MoveToStage({a, b});
+    }
+  });
+  connect(rig_, &RigController::samplesArrived, this, [this](const SampleBatch& b) {
+    if (!b || b->size() == 0) return;
+    const std::size_t i = b->size() - 1;
+    QString text = tr("last sample:");
+    for (int h = 0; h < 5; ++h) {
+      text += QStringLiteral("  P%1 %2").arg(h + 1).arg(b->hole_pa[h][i], 0, 'f', 1);
+    }
+    text += tr("  q %1 Pa").arg(b->dynamic_pa[i], 0, 'f', 1);
+    pressures_->setText(text);
+  });
   connect(sim_speed_, &QComboBox::currentIndexChanged, this, [this] {
     if (rig_->session()) rig_->session()->SetSimulationPace(simulationPace());
   });
@@ -193,7 +241,7 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
 void RigPanel::setConfigPath(const QString& path) {
   config_path_->setText(path);
   first_start_->setVisible(path.isEmpty());
-  if (path.isEmpty()) simulated_->setChecked(true);
+  simulated_->setChecked(path.isEmpty());
 }
 
 QString RigPanel::configPath() const { return config_path_->text(); }
@@ -229,11 +277,12 @@ bool RigPanel::openRig() {
   }
   badge_->setVisible(rig_->simulated());
   first_start_->setVisible(false);
+  clock_origin_s_.reset();
   last_error_.clear();
   message_->setText(
       tr("Rig %1 open%2. Connect, then home.")
           .arg(QString::fromStdString(name), rig_->simulated() ? tr(" (simulated)") : QString()));
-  Q_EMIT rigOpened(QString::fromStdString(name));
+  Q_EMIT rigOpened(QString::fromStdString(name), rig_->simulated());
   return true;
 }
 
@@ -250,7 +299,9 @@ void RigPanel::OnStatus(const calibration::RigSnapshot& s) {
   QString state = s.connected ? tr("connected") : tr("not connected");
   if (!s.job.empty()) state += tr("  |  running: %1").arg(QString::fromStdString(s.job));
   if (s.estop_latched) state += tr("  |  E-STOP LATCHED");
-  state += tr("  |  rig clock %1 s").arg(s.time_s, 0, 'f', 1);
+  // (A real rig's clock counts from the machine's boot: shown from the opening of the rig.)
+  if (!clock_origin_s_) clock_origin_s_ = s.time_s;
+  state += tr("  |  %1 s since the rig was opened").arg(s.time_s - *clock_origin_s_, 0, 'f', 1);
   state_->setText(state);
 }
 
@@ -276,6 +327,8 @@ void RigPanel::UpdateEnabled() {
   connect_->setEnabled(open);
   home_->setEnabled(open);
   release_->setEnabled(open);
+  for (QPushButton* b : motion_buttons_) b->setEnabled(open);  // nothing to jog before Open
+  target_->setMoveEnabled(open);
   badge_->setVisible(rig_->simulated());
 }
 

@@ -234,6 +234,12 @@ void RigSession::MoveToStage(traverse::StageAngles stage) {
        [this, stage](std::stop_token stop) { return rig_->traverse->MoveToStage(stage, stop); });
 }
 
+void RigSession::MoveToFlow(double alpha_deg, double beta_deg) {
+  Post("move", [this, alpha_deg, beta_deg](std::stop_token stop) {
+    return rig_->traverse->MoveToFlow(alpha_deg, beta_deg, stop);
+  });
+}
+
 void RigSession::Abort() {
   worker_->Cancel();
   std::lock_guard lock(sweep_mutex_);

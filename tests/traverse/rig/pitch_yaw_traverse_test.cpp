@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "fake_motion_controller.hpp"
@@ -217,6 +218,40 @@ TEST(PitchYawTraverse, LatchedEmergencyStopKillsTheMoveAndRefusesUntilHomed) {
   EXPECT_NE(unhomed.error().message.find("home"), std::string::npos);
   ASSERT_TRUE(rig.traverse->Home());
   EXPECT_TRUE(rig.traverse->MoveToStage({15.0, 0.0}));
+}
+
+// Issue 23: a move-to is checked against both axes' soft limits before either moves (a yaw out
+// of range used to leave pitch already moved), and a flow-angle target lands on the stage
+// angles of the kinematics within one motor step.
+TEST(PitchYawTraverse, MoveToChecksBothAxesBeforeEitherMoves) {
+  Rig rig;
+  ASSERT_TRUE(rig.traverse->Connect());
+  ASSERT_TRUE(rig.traverse->Home());
+  ASSERT_TRUE(rig.traverse->MoveToStage({2.0, 1.0}));
+  const auto before = rig.traverse->QueryStatus();
+  ASSERT_TRUE(before);
+  auto r = rig.traverse->MoveToStage({10.0, 45.0});  // yaw beyond +30
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("yaw"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("soft limits"), std::string::npos) << r.error().message;
+  const auto after = rig.traverse->QueryStatus();
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->pitch.position_steps, before->pitch.position_steps);  // nothing moved
+  EXPECT_EQ(after->yaw.position_steps, before->yaw.position_steps);
+  EXPECT_FALSE(rig.traverse->halted());  // a refusal, not a fault
+  EXPECT_FALSE(rig.traverse->MoveToStage({std::nan(""), 0.0}));
+  for (const auto& [alpha, beta] : {std::pair{5.0, -3.0}, std::pair{-12.0, 8.5}}) {
+    ASSERT_TRUE(rig.traverse->MoveToFlow(alpha, beta));
+    const StageAngles want = rig.traverse->config().kinematics.StageFromFlow(
+        FlowAngles{units::DegToRad(alpha), units::DegToRad(beta)});
+    const auto st = rig.traverse->QueryStatus();
+    ASSERT_TRUE(st);
+    const double step = 1.0 / rig.traverse->config().pitch.steps_per_degree;
+    EXPECT_NEAR(st->pitch.position_deg, want.pitch_deg, step);
+    EXPECT_NEAR(st->yaw.position_deg, want.yaw_deg, step);
+    EXPECT_NEAR(units::RadToDeg(st->flow.alpha_rad), alpha, 2.0 * step);
+    EXPECT_NEAR(units::RadToDeg(st->flow.beta_rad), beta, 2.0 * step);
+  }
 }
 
 // Issue 23: an emergency stop pressed while the stage stands still unhomes both axes (no move

@@ -97,26 +97,10 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
   }
   auto st = controller_->QueryStatus(config_.motor);
   if (!st) return std::unexpected(st.error());
-  const double from = DegreesFor(st->position_steps);
   // Where the axis stands already nothing moves, even beyond the soft limits (the axis a jog
   // leaves alone, still at its reference switch).
-  if (std::abs(deg - from) * config_.steps_per_degree < 0.5 &&
-      StepsFor(deg) == st->position_steps) {
-    return {};
-  }
-  const bool inside = deg >= config_.min_deg && deg <= config_.max_deg;
-  // Beyond the limits (after homing at a switch outside them) only moves towards them.
-  const bool towards = (from < config_.min_deg && deg > from && deg < config_.min_deg) ||
-                       (from > config_.max_deg && deg < from && deg > config_.max_deg);
-  if (!inside && !towards) {
-    const bool beyond = from < config_.min_deg || from > config_.max_deg;
-    return std::unexpected(
-        Error{ErrorCode::kInvalidArgument,
-              "axis " + config_.name + ": " + Fixed(deg, 3) + " deg outside the soft limits [" +
-                  Fixed(config_.min_deg, 2) + ", " + Fixed(config_.max_deg, 2) + "]" +
-                  (beyond ? "; from " + Fixed(from, 3) + " deg only moves towards them" : ""),
-              std::string(controller_->port()), 0, -1});
-  }
+  if (StepsFor(deg) == st->position_steps) return {};
+  if (auto ok = CheckTarget(deg, st->position_steps); !ok) return ok;
   const std::int64_t target = StepsFor(deg);
   const std::int64_t backlash = std::llround(config_.backlash_deg * config_.steps_per_degree);
   // Approach from below: a target below the current position is first overshot downwards.
@@ -128,6 +112,28 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
     if (auto ok = MoveToSteps(via, stop); !ok) return ok;
   }
   return MoveToSteps(target, stop);
+}
+
+Status Axis::CheckTarget(double deg, std::int64_t from_steps) const {
+  if (!std::isfinite(deg)) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "axis " + config_.name + ": the target is not a number",
+                                 std::string(controller_->port()), 0, -1});
+  }
+  if (StepsFor(deg) == from_steps) return {};
+  const double from = DegreesFor(from_steps);
+  const bool inside = deg >= config_.min_deg && deg <= config_.max_deg;
+  // Beyond the limits (after homing at a switch outside them) only moves towards them.
+  const bool towards = (from < config_.min_deg && deg > from && deg < config_.min_deg) ||
+                       (from > config_.max_deg && deg < from && deg > config_.max_deg);
+  if (inside || towards) return {};
+  const bool beyond = from < config_.min_deg || from > config_.max_deg;
+  return std::unexpected(
+      Error{ErrorCode::kInvalidArgument,
+            "axis " + config_.name + ": " + Fixed(deg, 3) + " deg outside the soft limits [" +
+                Fixed(config_.min_deg, 2) + ", " + Fixed(config_.max_deg, 2) + "]" +
+                (beyond ? "; from " + Fixed(from, 3) + " deg only moves towards them" : ""),
+            std::string(controller_->port()), 0, -1});
 }
 
 Status Axis::MoveToSteps(std::int64_t steps, std::stop_token stop) {

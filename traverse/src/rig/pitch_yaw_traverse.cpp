@@ -86,8 +86,12 @@ Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token s
                                  "traverse not homed; home before moving",
                                  std::string(controller_->port()), 0, -1});
   }
-  // The observer shows both axes: learn the one that may not move before the other does.
-  if (observer_ && (!last_pitch_ || !last_yaw_)) (void)QueryStatus();
+  // Both targets checked against the soft limits before either axis moves (issue 23: a yaw out
+  // of range must not leave pitch moved); this also tells the observer where both axes stand.
+  auto now = QueryStatus();
+  if (!now) return Guard(std::unexpected(now.error()));
+  if (auto ok = pitch_.CheckTarget(stage.pitch_deg, now->pitch.position_steps); !ok) return ok;
+  if (auto ok = yaw_.CheckTarget(stage.yaw_deg, now->yaw.position_steps); !ok) return ok;
   if (auto ok = pitch_.MoveTo(stage.pitch_deg, stop); !ok) return Guard(ok);
   return Guard(yaw_.MoveTo(stage.yaw_deg, stop));
 }

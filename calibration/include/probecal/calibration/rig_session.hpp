@@ -89,6 +89,8 @@ class RigSession {
   void Home();
   void Jog(StageAxis axis, double delta_deg);
   void MoveToStage(traverse::StageAngles stage);
+  // The stage angles at which the probe sees (alpha, beta), degrees (the rig's kinematics).
+  void MoveToFlow(double alpha_deg, double beta_deg);
   // Checks the request and creates (or, for a resume, reopens) the sweep record here, so that a
   // bad plan or an unknown probe comes back at once; the sweep then runs as a job.
   Result<std::int64_t> StartSweep(SweepRequest request);

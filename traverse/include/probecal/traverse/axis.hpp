@@ -76,6 +76,9 @@ class Axis {
   // beyond them (homed at a switch outside) it may also move towards them; where the axis stands
   // already, nothing moves and nothing is refused.
   Status MoveTo(double deg, std::stop_token stop = {});
+  // Whether MoveTo(deg) from `from_steps` would be allowed by the soft limits (the same rule),
+  // without moving: the traverse checks both axes before either moves.
+  [[nodiscard]] Status CheckTarget(double deg, std::int64_t from_steps) const;
   Result<AxisStatus> QueryStatus();
   // Homed, and no emergency stop pressed since.
   [[nodiscard]] bool homed() const {

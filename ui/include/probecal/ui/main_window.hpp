@@ -1,11 +1,13 @@
 // The workstation's main window: one tab per panel (Rig, Sweep, Fit, ...) around one rig
 // controller and one probe library. Settings (last rig, simulated or not, library, probe,
 // window geometry) persist with QSettings. On first start, with no rig configured, the Rig panel
-// offers the simulated rig.
+// offers the simulated rig; a simulated rig shows in the title and status bars. File > Quit
+// (Ctrl+Q) closes like the window's close button.
 #pragma once
 
 #include <QMainWindow>
 
+class QLabel;
 class QTabWidget;
 
 namespace probecal::ui {
@@ -48,6 +50,7 @@ class MainWindow : public QMainWindow {
   FitPanel* fit_panel_;
   ProbeLibraryPanel* library_panel_;
   FlightPanel* flight_panel_;
+  QLabel* simulated_badge_;
 };
 
 }  // namespace probecal::ui

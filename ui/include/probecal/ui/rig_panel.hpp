@@ -1,10 +1,15 @@
 // The Rig panel: open a rig from its configuration (or the simulated rig, with a SIMULATED
-// badge), connect, home, jog either axis, live positions with homed and limit state, and the
-// emergency stop, which works whatever is running (it latches; Release re-arms, then home).
+// badge), connect, home, jog either axis or move to stage or flow angles, live positions (unknown
+// until homed) with homed and limit state, the flow angles, the last sample's pressures, and the
+// emergency stop, which works whatever is running (it latches, kills, unhomes; Release re-arms,
+// then home).
 // With no rig configured yet it offers the simulated rig, so a newcomer can sweep at once.
 #pragma once
 
 #include <QWidget>
+
+#include <optional>
+#include <vector>
 
 #include "probecal/calibration/rig_session.hpp"
 
@@ -37,7 +42,7 @@ class RigPanel : public QWidget {
   [[nodiscard]] QString lastError() const { return last_error_; }
 
  Q_SIGNALS:
-  void rigOpened(const QString& description);
+  void rigOpened(const QString& description, bool simulated);
 
  private:
   void OnStatus(const probecal::calibration::RigSnapshot& snapshot);
@@ -58,6 +63,10 @@ class RigPanel : public QWidget {
   QLabel* pitch_;
   QLabel* yaw_;
   QLabel* flow_;
+  QLabel* pressures_;
+  class StageTargetForm* target_;
+  std::vector<QPushButton*> motion_buttons_;  // the jogs: enabled once a rig is open
+  std::optional<double> clock_origin_s_;      // rig clock at the first snapshot after Open
   QLabel* state_;
   QLabel* message_;
   QPushButton* estop_;
