@@ -18,6 +18,7 @@
 #include <QTest>
 
 #include <cmath>
+#include <optional>
 
 #include "probecal/core/units.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
@@ -155,6 +156,72 @@ class RigPanelTest : public QObject {
              qPrintable(jobs.last().at(2).toString()));
     QCOMPARE(sim->TrueStage().pitch_deg, at.pitch_deg);
     QCOMPARE(sim->TrueStage().yaw_deg, at.yaw_deg);
+  }
+
+  // The e-stop pressed during Home, on the VXM and the GRBL simulators (pty transport, real-time
+  // pace so the press lands mid-run): the run is killed, the kill job sent, no position shown,
+  // moves refused with the latch as the reason; after Release and Home the stage moves again.
+  void EmergencyStopDuringHome_data() {
+    QTest::addColumn<int>("controller");
+    QTest::newRow("vxm") << static_cast<int>(traverse::ControllerKind::kVxm);
+    QTest::newRow("grbl") << static_cast<int>(traverse::ControllerKind::kGrbl);
+  }
+  void EmergencyStopDuringHome() {
+    QFETCH(int, controller);
+    ui::MainWindow w(dir_.filePath(QStringLiteral("f.db")));
+    w.show();
+    calibration::RigSessionOptions o;
+    o.simulated = true;
+    o.rig = traverse::DefaultSimulatedRigConfig(static_cast<traverse::ControllerKind>(controller),
+                                                traverse::ScannerKind::kDsa3217);
+    o.sim_pace = 1.0;
+    QVERIFY(w.rig()->open(o));
+    QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
+    QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
+    Click(w.rigPanel(), "connect_rig");
+    QVERIFY(jobs.wait(30000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    Click(w.rigPanel(), "home_rig");
+    const auto homing = [&] {
+      for (const auto& s : status) {
+        const auto snap = s.at(0).value<calibration::RigSnapshot>();
+        if (snap.in_motion && snap.job == "home") return true;
+      }
+      return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(homing(), 20000);  // the run is shown while it runs
+    QTest::mouseClick(Find<QPushButton>(&w, "emergency_stop"), Qt::LeftButton);
+    const auto finished = [&](const char* job) -> std::optional<QList<QVariant>> {
+      for (const auto& j : jobs) {
+        if (j.at(0).toString() == QLatin1String(job)) return j;
+      }
+      return std::nullopt;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(finished(calibration::RigSession::kEmergencyStopJob).has_value(),
+                             20000);
+    const auto home = finished("home");
+    QVERIFY(home.has_value());
+    QCOMPARE(home->at(1).toBool(), false);
+    QVERIFY2(home->at(2).toString().contains(QStringLiteral("emergency stop")),
+             qPrintable(home->at(2).toString()));
+    QVERIFY(finished(calibration::RigSession::kEmergencyStopJob)->at(1).toBool());
+    auto* flow = Find<QLabel>(&w, "flow_angles");
+    QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("unknown")), 5000);
+    QVERIFY(!w.rig()->session()->simulator()->MotorsMoving());
+    w.rig()->session()->SetSimulationPace(0.0);
+    jobs.clear();
+    Click(w.rigPanel(), "jog_pitch_plus");
+    QVERIFY(jobs.wait(30000));
+    QVERIFY2(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop latched")),
+             qPrintable(jobs.last().at(2).toString()));
+    Click(w.rigPanel(), "release_estop");
+    Click(w.rigPanel(), "home_rig");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    Click(w.rigPanel(), "jog_pitch_plus");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("alpha")), 5000);
   }
 
   void CtrlQClosesLikeTheCloseButton() {

@@ -168,6 +168,30 @@ TEST_P(GrblFaultTest, HomingThatNeverEndsTimesOut) {
   EXPECT_FALSE(AnyHomed());
 }
 
+// Issue 23: an emergency stop (Kill: soft reset) during the homing cycle leaves GRBL in
+// ALARM:6; the next Home is the way out and must not fail on that old alarm.
+TEST_P(GrblFaultTest, HomeAfterAKillDuringHomingSucceeds) {
+  Start();
+  ASSERT_TRUE(grbl_->Connect());
+  ASSERT_TRUE(grbl_->Home(1));
+  clock_->SleepFor(std::chrono::milliseconds(300));
+  ASSERT_TRUE(grbl_->QueryStatus(1)->moving);
+  ASSERT_TRUE(grbl_->Kill());
+  EXPECT_FALSE(AnyHomed());
+  EXPECT_EQ(Snap().last_alarm, 6);
+  ASSERT_TRUE(grbl_->Home(1));
+  // Every poll of the new cycle is clean (the axis layer stops at the first fault it sees).
+  Result<MotorStatus> status = grbl_->QueryStatus(1);
+  for (int i = 0; i < 600 && status && status->moving; ++i) {
+    EXPECT_EQ(status->fault_code, 0) << status->fault_text;
+    clock_->SleepFor(std::chrono::milliseconds(100));
+    status = grbl_->QueryStatus(1);
+  }
+  ASSERT_TRUE(status) << status.error().ToString();
+  EXPECT_EQ(status->fault_code, 0) << status->fault_text;
+  EXPECT_TRUE(status->homed);
+}
+
 INSTANTIATE_TEST_SUITE_P(Links, GrblFaultTest, ::testing::Values(Link::kMemory, Link::kPty),
                          LinkName);
 

@@ -215,6 +215,10 @@ Status GrblController::Home(int motor) {
   }
   if (auto ok = Write(grbl::EncodeHome()); !ok) return ok;
   Unhome();
+  // $H is GRBL's way out of an alarm: the alarm before it (e.g. ALARM:6 after an emergency stop
+  // killed the previous homing cycle) is not this cycle's fault (issue 23).
+  alarm_code_ = 0;
+  reset_seen_ = false;
   homing_error_.reset();
   origin_pending_ = false;
   stall_position_.reset();
