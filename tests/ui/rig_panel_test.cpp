@@ -1,9 +1,10 @@
 // Issue 23: the Rig panel as a technician at a real rig meets it, on the offscreen platform
-// against the simulated VXM rig: choosing a configuration file unticks "Simulated", Open moves
+// against the simulated rigs: choosing a configuration file unticks "Simulated", Open moves
 // nothing in the layout, nothing to jog before a rig is open, the jog step survives a restart,
-// a simulated session shows in the title and status bars, the move-to form reaches the stage
-// angles of a flow-angle target within one motor step and moves nothing for a target outside the
-// soft limits, and Ctrl+Q closes like the window's close button.
+// a simulated session shows in the title and status bars, a sample shows its pressures, the
+// move-to form reaches the stage angles of a flow-angle target within one motor step and moves
+// nothing for a target outside the soft limits, the e-stop pressed during Home (VXM, GRBL), and
+// Ctrl+Q closes like the window's close button.
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
@@ -128,6 +129,13 @@ class RigPanelTest : public QObject {
     Click(w.rigPanel(), "home_rig");
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    // The last sample's pressures, at the stage as it stands.
+    Click(w.rigPanel(), "sample_rig");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        Find<QLabel>(&w, "live_pressures")->text().contains(QStringLiteral("P5")), 5000);
+    QVERIFY(Find<QLabel>(&w, "live_pressures")->text().contains(QStringLiteral(" q ")));
     traverse::SimulatedRig* sim = w.rig()->session()->simulator();
     const traverse::RigConfig& rig = w.rig()->session()->config();
     const double step = 1.0 / rig.traverse.axes.pitch.steps_per_degree;

@@ -148,11 +148,19 @@ RigPanel::RigPanel(RigController* rig, QWidget* parent) : QWidget(parent), rig_(
   layout->addWidget(motion);
   target_ = new StageTargetForm(this);
   layout->addWidget(target_);
-  pressures_ = new QLabel(
-      tr("pressures: none yet (P1..P5 and q of the last sample appear while the rig samples)"),
-      this);
+  auto* sample_row = new QHBoxLayout;
+  auto* sample = new QPushButton(tr("Sample 1 s"), this);
+  sample->setObjectName(QStringLiteral("sample_rig"));
+  sample->setToolTip(tr("Read the scanner for one second at the stage as it stands"));
+  motion_buttons_.push_back(sample);
+  pressures_ = new QLabel(tr("pressures: none yet (P1..P5 and q of the last sample)"), this);
+  sample_row->addWidget(sample);
+  sample_row->addWidget(pressures_, 1);
+  connect(sample, &QPushButton::clicked, this, [this] {
+    if (rig_->session()) rig_->session()->Sample(1.0);
+  });
   pressures_->setObjectName(QStringLiteral("live_pressures"));
-  layout->addWidget(pressures_);
+  layout->addLayout(sample_row);
 
   auto* stop_row = new QHBoxLayout;
   estop_ = new QPushButton(tr("EMERGENCY STOP"), this);

@@ -240,6 +240,18 @@ void RigSession::MoveToFlow(double alpha_deg, double beta_deg) {
   });
 }
 
+void RigSession::Sample(double seconds) {
+  Post("sample", [this, seconds](std::stop_token stop) -> Status {
+    if (!(seconds >= 0.1 && seconds <= 60.0)) {
+      return MakeError(ErrorCode::kInvalidArgument, "sample: the duration must be 0.1-60 s");
+    }
+    auto samples = traverse::SampleRig(*rig_, seconds, stop);
+    if (!samples) return std::unexpected(samples.error());
+    if (callbacks_.on_samples) callbacks_.on_samples(*samples);
+    return {};
+  });
+}
+
 void RigSession::Abort() {
   worker_->Cancel();
   std::lock_guard lock(sweep_mutex_);

@@ -91,6 +91,9 @@ class RigSession {
   void MoveToStage(traverse::StageAngles stage);
   // The stage angles at which the probe sees (alpha, beta), degrees (the rig's kinematics).
   void MoveToFlow(double alpha_deg, double beta_deg);
+  // Samples the scanner for `seconds` (0.1-60 s) at the stage as it stands (job "sample"); the
+  // samples arrive through on_samples, as a sweep's do.
+  void Sample(double seconds);
   // Checks the request and creates (or, for a resume, reopens) the sweep record here, so that a
   // bad plan or an unknown probe comes back at once; the sweep then runs as a job.
   Result<std::int64_t> StartSweep(SweepRequest request);
