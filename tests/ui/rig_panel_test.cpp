@@ -3,7 +3,8 @@
 // nothing in the layout, nothing to jog before a rig is open, the jog step survives a restart,
 // a simulated session shows in the title and status bars, a sample shows its pressures, the
 // move-to form reaches the stage angles of a flow-angle target within one motor step and moves
-// nothing for a target outside the soft limits, the e-stop pressed during Home (VXM, GRBL), and
+// nothing for a target outside the soft limits, the e-stop pressed idle, mid-jog and mid-Home
+// (VXM, GRBL), and
 // Ctrl+Q closes like the window's close button.
 #include <QAction>
 #include <QCheckBox>
@@ -20,6 +21,7 @@
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "probecal/core/units.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
@@ -166,38 +168,59 @@ class RigPanelTest : public QObject {
     QCOMPARE(sim->TrueStage().yaw_deg, at.yaw_deg);
   }
 
-  // The e-stop pressed during Home, on the VXM and the GRBL simulators (pty transport, real-time
-  // pace so the press lands mid-run): the run is killed, the kill job sent, no position shown,
-  // moves refused with the latch as the reason; after Release and Home the stage moves again.
-  void EmergencyStopDuringHome_data() {
+  // The e-stop pressed at standstill, during a jog and during Home, on the VXM and the GRBL
+  // simulators over their pseudo-terminals (real-time pace, so the press lands mid-move): the
+  // kill job is sent and succeeds, a move in progress fails naming the e-stop, no position is
+  // shown, a move is refused with the latch as its reason, after Release with "not homed", and
+  // after a new Home the stage moves again.
+  void EmergencyStopPressed_data() {
     QTest::addColumn<int>("controller");
-    QTest::newRow("vxm") << static_cast<int>(traverse::ControllerKind::kVxm);
-    QTest::newRow("grbl") << static_cast<int>(traverse::ControllerKind::kGrbl);
+    QTest::addColumn<QString>("during");
+    for (const auto& [name, kind] : {std::pair{"vxm", traverse::ControllerKind::kVxm},
+                                     std::pair{"grbl", traverse::ControllerKind::kGrbl}}) {
+      for (const char* during : {"idle", "jog", "home"}) {
+        QTest::newRow(
+            qPrintable(QStringLiteral("%1-%2").arg(QLatin1String(name), QLatin1String(during))))
+            << static_cast<int>(kind) << QString::fromLatin1(during);
+      }
+    }
   }
-  void EmergencyStopDuringHome() {
+  void EmergencyStopPressed() {
     QFETCH(int, controller);
+    QFETCH(QString, during);
     ui::MainWindow w(dir_.filePath(QStringLiteral("f.db")));
     w.show();
     calibration::RigSessionOptions o;
     o.simulated = true;
     o.rig = traverse::DefaultSimulatedRigConfig(static_cast<traverse::ControllerKind>(controller),
                                                 traverse::ScannerKind::kDsa3217);
-    o.sim_pace = 1.0;
     QVERIFY(w.rig()->open(o));
     QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
     QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
     Click(w.rigPanel(), "connect_rig");
     QVERIFY(jobs.wait(30000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
-    Click(w.rigPanel(), "home_rig");
-    const auto homing = [&] {
-      for (const auto& s : status) {
-        const auto snap = s.at(0).value<calibration::RigSnapshot>();
-        if (snap.in_motion && snap.job == "home") return true;
-      }
-      return false;
-    };
-    QTRY_VERIFY_WITH_TIMEOUT(homing(), 20000);  // the run is shown while it runs
+    if (during != QLatin1String("home")) {
+      Click(w.rigPanel(), "home_rig");
+      QVERIFY(jobs.wait(60000));
+      QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    }
+    Find<QDoubleSpinBox>(&w, "jog_step")->setValue(20.0);
+    jobs.clear();
+    status.clear();
+    w.rig()->session()->SetSimulationPace(1.0);
+    if (during != QLatin1String("idle")) {
+      const std::string job = during == QLatin1String("jog") ? "jog" : "home";
+      Click(w.rigPanel(), during == QLatin1String("jog") ? "jog_pitch_plus" : "home_rig");
+      const auto moving = [&] {
+        for (const auto& s : status) {
+          const auto snap = s.at(0).value<calibration::RigSnapshot>();
+          if (snap.in_motion && snap.job == job) return true;
+        }
+        return false;
+      };
+      QTRY_VERIFY_WITH_TIMEOUT(moving(), 20000);  // shown while it runs
+    }
     QTest::mouseClick(Find<QPushButton>(&w, "emergency_stop"), Qt::LeftButton);
     const auto finished = [&](const char* job) -> std::optional<QList<QVariant>> {
       for (const auto& j : jobs) {
@@ -207,26 +230,33 @@ class RigPanelTest : public QObject {
     };
     QTRY_VERIFY_WITH_TIMEOUT(finished(calibration::RigSession::kEmergencyStopJob).has_value(),
                              20000);
-    const auto home = finished("home");
-    QVERIFY(home.has_value());
-    QCOMPARE(home->at(1).toBool(), false);
-    QVERIFY2(home->at(2).toString().contains(QStringLiteral("emergency stop")),
-             qPrintable(home->at(2).toString()));
     QVERIFY(finished(calibration::RigSession::kEmergencyStopJob)->at(1).toBool());
+    if (during != QLatin1String("idle")) {
+      const auto stopped = finished(during == QLatin1String("jog") ? "jog" : "home");
+      QVERIFY(stopped.has_value());
+      QCOMPARE(stopped->at(1).toBool(), false);
+      QVERIFY2(stopped->at(2).toString().contains(QStringLiteral("emergency stop")),
+               qPrintable(stopped->at(2).toString()));
+    }
     auto* flow = Find<QLabel>(&w, "flow_angles");
     QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("unknown")), 5000);
     QVERIFY(!w.rig()->session()->simulator()->MotorsMoving());
     w.rig()->session()->SetSimulationPace(0.0);
+    Find<QDoubleSpinBox>(&w, "jog_step")->setValue(1.0);
     jobs.clear();
-    Click(w.rigPanel(), "jog_pitch_plus");
+    Click(w.rigPanel(), "jog_yaw_plus");
     QVERIFY(jobs.wait(30000));
     QVERIFY2(jobs.last().at(2).toString().contains(QStringLiteral("emergency stop latched")),
              qPrintable(jobs.last().at(2).toString()));
     Click(w.rigPanel(), "release_estop");
+    Click(w.rigPanel(), "jog_yaw_plus");
+    QVERIFY(jobs.wait(30000));
+    QVERIFY2(jobs.last().at(2).toString().contains(QStringLiteral("not homed")),
+             qPrintable(jobs.last().at(2).toString()));
     Click(w.rigPanel(), "home_rig");
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
-    Click(w.rigPanel(), "jog_pitch_plus");
+    Click(w.rigPanel(), "jog_yaw_plus");
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
     QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("alpha")), 5000);
