@@ -65,13 +65,14 @@ int RunGui(int argc, char** argv) {
     return RunGuiTour(parser.value(QStringLiteral("tour")), parser.value(QStringLiteral("db")),
                       parser.value(QStringLiteral("plan")), parser.value(QStringLiteral("flight")));
   }
+  // Checked before the window (and its library) exists: a bad argument creates nothing.
+  const QString rig = parser.value(QStringLiteral("rig"));
+  if (parser.isSet(QStringLiteral("rig")) && !QFileInfo(rig).isFile()) {
+    std::fprintf(stderr, "probecal gui: --rig %s: no such file\n", qPrintable(rig));
+    return kExitBadInput;
+  }
   ui::MainWindow window(parser.value(QStringLiteral("db")));
-  if (parser.isSet(QStringLiteral("rig"))) {
-    const QString rig = parser.value(QStringLiteral("rig"));
-    if (!QFileInfo(rig).isFile()) {
-      std::fprintf(stderr, "probecal gui: --rig %s: no such file\n", qPrintable(rig));
-      return kExitBadInput;
-    }
+  if (!rig.isEmpty()) {
     window.rigPanel()->setConfigPath(QFileInfo(rig).absoluteFilePath());  // unticks Simulated
   }
   window.show();

@@ -34,11 +34,13 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  CommandResult Probecal(const std::string& args) const {
+  // `env`: variables for the command ("NAME=value ...", empty: none).
+  CommandResult Probecal(const std::string& args, const std::string& env = {}) const {
     const fs::path out = dir_ / "stdout.txt";
     const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + PROBECAL_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
+    const std::string cmd = (env.empty() ? std::string() : "env " + env + " ") + "'" +
+                            PROBECAL_EXE + "' " + args + " >'" + out.string() + "' 2>'" +
+                            err.string() + "'";
     const int status = std::system(cmd.c_str());
     CommandResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -87,6 +87,17 @@ TEST_F(Cli, RigStatusBeforeHomingShowsNoPosition) {
   EXPECT_NE(t.out.find("alpha   unknown"), std::string::npos) << t.out;
 }
 
+// Issue 23: `probecal gui --rig RIG.json`; a missing file is named, exit 2, nothing created.
+TEST_F(Cli, GuiRigOptionNamesAMissingFile) {
+  // (The offscreen platform: the display check comes first.)
+  const CommandResult r =
+      Probecal("gui --rig '" + Path("no-such-rig.json") + "' --db '" + Path("lib.db") + "'",
+               "QT_QPA_PLATFORM=offscreen");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no-such-rig.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("lib.db")));
+}
+
 TEST_F(Cli, RigRefusesTargetsOutsideTheSoftLimits) {
   const CommandResult r = Probecal("rig --config '" + kLabRig + "' --simulated home move 40 0");
   EXPECT_NE(r.code, 0);
