@@ -1,23 +1,21 @@
-# Issue #8: the workstation's widgets driven on the offscreen platform against the simulated rig
-# in virtual time (QtTest), and the live-plot benchmark's correctness side.
-add_executable(probecal_ui_tests workstation_test.cpp)
-set_target_properties(probecal_ui_tests PROPERTIES AUTOMOC ON)
-target_link_libraries(probecal_ui_tests PRIVATE probecal::ui probecal::calibration Qt6::Test
-                                                nlohmann_json::nlohmann_json)
-target_compile_definitions(probecal_ui_tests PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-probecal_target_defaults(probecal_ui_tests)
-add_test(NAME Ui.Workstation COMMAND probecal_ui_tests)
-set_tests_properties(Ui.Workstation PROPERTIES
-  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QT_QPA_FONTDIR=/usr/share/fonts/truetype/dejavu"
-  TIMEOUT 600)
+# The workstation's widgets driven on the offscreen platform against the simulated rigs in virtual
+# time (QtTest): one executable and one ctest entry per test file.
+function(probecal_add_qtest target test_name source)
+  add_executable(${target} ${source})
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${target} PRIVATE probecal::ui probecal::calibration Qt6::Test ${ARGN})
+  target_compile_definitions(${target} PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  probecal_target_defaults(${target})
+  add_test(NAME ${test_name} COMMAND ${target})
+  set_tests_properties(${test_name} PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QT_QPA_FONTDIR=/usr/share/fonts/truetype/dejavu"
+    TIMEOUT 600)
+endfunction()
 
-# Issue 23: the Rig panel at a real rig (configuration vs simulated, layout, move-to, Ctrl+Q).
-add_executable(probecal_rig_panel_tests rig_panel_test.cpp)
-set_target_properties(probecal_rig_panel_tests PROPERTIES AUTOMOC ON)
-target_link_libraries(probecal_rig_panel_tests PRIVATE probecal::ui probecal::calibration Qt6::Test)
-target_compile_definitions(probecal_rig_panel_tests PRIVATE PROBECAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-probecal_target_defaults(probecal_rig_panel_tests)
-add_test(NAME Ui.RigPanel COMMAND probecal_rig_panel_tests)
-set_tests_properties(Ui.RigPanel PROPERTIES
-  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QT_QPA_FONTDIR=/usr/share/fonts/truetype/dejavu"
-  TIMEOUT 600)
+# Issue #8: sweep, fit, library, flight panels and the e-stop latency; the live-plot benchmark's
+# correctness side.
+probecal_add_qtest(probecal_ui_tests Ui.Workstation workstation_test.cpp
+                   nlohmann_json::nlohmann_json)
+# Issue 23: the Rig panel at a real rig (configuration vs simulated, layout, move-to, e-stop on
+# VXM and GRBL, Ctrl+Q).
+probecal_add_qtest(probecal_rig_panel_tests Ui.RigPanel rig_panel_test.cpp)

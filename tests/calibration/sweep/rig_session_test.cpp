@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ struct Recorder {
   std::mutex mutex;
   std::vector<RigSnapshot> snapshots;
   std::vector<std::pair<std::string, Status>> jobs;
+  std::vector<std::size_t> sample_frames;
 
   RigSessionCallbacks Callbacks() {
     RigSessionCallbacks c;
@@ -28,6 +30,10 @@ struct Recorder {
     c.on_job_done = [this](const std::string& job, const Status& outcome) {
       std::lock_guard lock(mutex);
       jobs.emplace_back(job, outcome);
+    };
+    c.on_samples = [this](const traverse::RigSamples& s) {
+      std::lock_guard lock(mutex);
+      sample_frames.push_back(s.size());
     };
     return c;
   }
@@ -114,6 +120,29 @@ TEST(RigSession, JogPublishesPositionsWhileTheStageMoves) {
   EXPECT_TRUE(last.job.empty());
   ASSERT_TRUE(last.status.has_value());
   EXPECT_NEAR(last.status->pitch.position_deg, start + 10.0, 0.2);
+}
+
+// Issue 23: Sample reads the scanner at the stage as it stands and passes the samples on; a
+// duration outside 0.1-60 s is refused with nothing read.
+TEST(RigSession, SampleReadsTheScannerAndRefusesABadDuration) {
+  Recorder rec;
+  auto session = RigSession::Open(Simulated(), rec.Callbacks());
+  ASSERT_TRUE(session) << session.error().ToString();
+  (*session)->Connect();
+  for (const double bad : {0.0, -1.0, 61.0, std::nan("")}) (*session)->Sample(bad);
+  (*session)->Sample(0.5);
+  ASSERT_TRUE((*session)->WaitIdle(std::chrono::seconds(60)));
+  std::lock_guard lock(rec.mutex);
+  ASSERT_EQ(rec.jobs.size(), 6U);
+  for (std::size_t i = 1; i <= 4; ++i) {
+    EXPECT_EQ(rec.jobs[i].first, "sample");
+    ASSERT_FALSE(rec.jobs[i].second);
+    EXPECT_NE(rec.jobs[i].second.error().message.find("0.1-60 s"), std::string::npos);
+  }
+  ASSERT_TRUE(rec.jobs[5].second) << rec.jobs[5].second.error().ToString();
+  ASSERT_EQ(rec.sample_frames.size(), 1U);
+  const double rate = (*session)->config().scanner.rate_hz;
+  EXPECT_NEAR(static_cast<double>(rec.sample_frames[0]), 0.5 * rate, 1.0);
 }
 
 // Issue 23: the emergency stop pressed at a stage standing still (VXM and GRBL simulators): the
