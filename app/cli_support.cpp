@@ -7,8 +7,41 @@
 
 #include "probecal/calibration/pcf_import.hpp"
 #include "probecal/core/delimited_text.hpp"
+#include "probecal/core/file_io.hpp"
 
 namespace probecal::app {
+namespace {
+std::vector<std::string> raw_arguments;
+}  // namespace
+
+int RefuseOutput(std::string_view command, const std::string& output,
+                 const std::vector<std::string>& inputs) {
+  if (output.empty()) return 0;
+  const std::vector<std::filesystem::path> paths(inputs.begin(), inputs.end());
+  if (auto ok = CheckOutputPath(output, paths); !ok) return Fail(command, ok.error());
+  return 0;
+}
+
+void KeepRawArguments(int argc, char** argv) { raw_arguments.assign(argv, argv + argc); }
+
+std::string PathBytes(const QString& value) {
+  std::string text = value.toStdString();
+  if (!value.contains(QChar::ReplacementCharacter)) return text;
+  // Bytes that are not UTF-8 came in as U+FFFD: find the argument (or --name=value) they were.
+  for (const std::string& raw : raw_arguments) {
+    if (QString::fromLocal8Bit(raw) == value) return raw;
+    const auto eq = raw.find('=');
+    if (raw.starts_with("-") && eq != std::string::npos &&
+        QString::fromLocal8Bit(raw.substr(eq + 1)) == value) {
+      return raw.substr(eq + 1);
+    }
+  }
+  return text;
+}
+
+std::string PathValue(const QCommandLineParser& parser, const QString& name) {
+  return PathBytes(parser.value(name));
+}
 
 int Fail(std::string_view command, const Error& error, int exit_code) {
   std::fprintf(stderr, "probecal %.*s: error: %s\n", static_cast<int>(command.size()),

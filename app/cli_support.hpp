@@ -9,6 +9,7 @@
 #include <chrono>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "probecal/calibration/calibration_file.hpp"
 #include "probecal/core/error.hpp"
@@ -33,6 +34,19 @@ int FailUsage(std::string_view command, const QString& message);
 // Parses `arguments` (arguments[0] is the subcommand name); on --help prints help and returns
 // false with exit_code 0, on errors prints them and returns false with kExitBadInput.
 bool ParseOrExplain(QCommandLineParser& parser, const QStringList& arguments, int& exit_code);
+
+// Refuses an output before any work starts (CheckOutputPath: not over a device, FIFO or
+// folder, not over one of `inputs`, into an existing folder); prints the error and returns
+// kExitBadInput, or 0 when `output` is empty or fine.
+int RefuseOutput(std::string_view command, const std::string& output,
+                 const std::vector<std::string>& inputs);
+
+// The process's own argument bytes (main keeps them): a path given with bytes that are not
+// UTF-8 ('out\xff.csv') is used as given, not as the U+FFFD of its QString.
+void KeepRawArguments(int argc, char** argv);
+// The value of option `name` as a path: the raw bytes of the argument it came from.
+std::string PathValue(const QCommandLineParser& parser, const QString& name);
+std::string PathBytes(const QString& value);
 
 // A progress line on stderr ("\r[ 42%] stage  ETA 3 s") when stderr is a terminal or forced.
 ProgressCallback StderrProgress(bool force);

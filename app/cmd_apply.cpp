@@ -53,12 +53,13 @@ int RunApply(const QStringList& arguments) {
                     QStringLiteral("%")});
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
-  const QString cal_path = parser.value(QStringLiteral("calibration"));
-  const QString in_path = parser.value(QStringLiteral("input"));
-  const QString out_path = parser.value(QStringLiteral("output"));
-  if (cal_path.isEmpty() || in_path.isEmpty() || out_path.isEmpty()) {
+  const std::string cal_path = PathValue(parser, QStringLiteral("calibration"));
+  const std::string in_path = PathValue(parser, QStringLiteral("input"));
+  const std::string out_path = PathValue(parser, QStringLiteral("output"));
+  if (cal_path.empty() || in_path.empty() || out_path.empty()) {
     return FailUsage("apply", QStringLiteral("--calibration, --input and -o are all required"));
   }
+  if (int rc = RefuseOutput("apply", out_path, {cal_path, in_path}); rc != 0) return rc;
   ApplyOptions options;
   for (auto [slot, name] :
        {std::pair{&options.ambient.reference_pressure_pa, QStringLiteral("reference-pressure-pa")},
@@ -68,21 +69,26 @@ int RunApply(const QStringList& arguments) {
     if (!v) return Fail("apply", v.error());
     *slot = *v;
   }
-  if (options.ambient.temperature_k && !(*options.ambient.temperature_k > 0.0)) {
-    return FailUsage("apply", QStringLiteral("--temperature-k must be > 0"));
+  // Bounds of any air a probe is calibrated or flown in, with room to spare.
+  if (options.ambient.temperature_k && !(*options.ambient.temperature_k > 0.0 &&
+                                         *options.ambient.temperature_k <= 1000.0)) {
+    return FailUsage("apply", QStringLiteral("--temperature-k must lie in (0, 1000]"));
   }
-  if (options.ambient.reference_pressure_pa && !(*options.ambient.reference_pressure_pa > 0.0)) {
-    return FailUsage("apply", QStringLiteral("--reference-pressure-pa must be > 0"));
+  if (options.ambient.reference_pressure_pa &&
+      !(*options.ambient.reference_pressure_pa > 0.0 &&
+        *options.ambient.reference_pressure_pa <= 1.5e6)) {
+    return FailUsage("apply", QStringLiteral("--reference-pressure-pa must lie in (0, 1.5e6]"));
   }
-  if (options.ambient.relative_humidity_pct && !(*options.ambient.relative_humidity_pct >= 0.0)) {
-    return FailUsage("apply", QStringLiteral("--rh-pct must be >= 0"));
+  if (options.ambient.relative_humidity_pct && !(*options.ambient.relative_humidity_pct >= 0.0 &&
+                                                 *options.ambient.relative_humidity_pct <= 100.0)) {
+    return FailUsage("apply", QStringLiteral("--rh-pct must lie in [0, 100]"));
   }
 
-  auto doc = calibration::ReadCalibrationFile(cal_path.toStdString());
+  auto doc = calibration::ReadCalibrationFile(cal_path);
   if (!doc) return Fail("apply", doc.error());
-  auto bytes = ReadFileBytes(in_path.toStdString());
+  auto bytes = ReadFileBytes(in_path);
   if (!bytes) return Fail("apply", bytes.error());
-  auto table = calibration::ParsePressureTable(*bytes, in_path.toStdString());
+  auto table = calibration::ParsePressureTable(*bytes, in_path);
   if (!table) return Fail("apply", table.error());
   const ProbeCalibration& cal = doc->calibration;
   ApplySummary summary;
@@ -90,14 +96,14 @@ int RunApply(const QStringList& arguments) {
       ApplyCalibration(cal, calibration::SeriesFor(*table, cal.probe.ports), options, &summary);
   if (!flow) return Fail("apply", flow.error());
   if (auto ok =
-          WriteFileAtomically(out_path.toStdString(), calibration::FormatFlowTable(*table, *flow));
+          WriteFileAtomically(out_path, calibration::FormatFlowTable(*table, *flow));
       !ok) {
     return Fail("apply", ok.error(), kExitFailure);
   }
   std::fprintf(stderr,
                "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
                "calibrated cone, %zu outside calibrated speeds, %zu unresolved)\n",
-               summary.samples, qPrintable(out_path), summary.low_denominator, summary.outside_cone,
+               summary.samples, out_path.c_str(), summary.low_denominator, summary.outside_cone,
                summary.outside_speed, summary.invalid);
   return kExitOk;
 }

@@ -85,6 +85,11 @@ int RunExportCalibration(const QStringList& arguments) {
   const QString out = parser.value(QStringLiteral("output"));
   auto format = FormatOf(parser.value(QStringLiteral("format")), out);
   if (!format) return Fail("export", format.error());
+  const std::string path = PathBytes(out);
+  const std::string db_path = parser.isSet(QStringLiteral("db"))
+                                  ? PathValue(parser, QStringLiteral("db"))
+                                  : calibration::ProbeStore::DefaultPath().string();
+  if (int rc = RefuseOutput("export", path, {db_path}); rc != 0) return rc;
   std::optional<int> version;
   if (parser.isSet(QStringLiteral("version"))) {
     auto v = Version(parser.value(QStringLiteral("version")), "--version");
@@ -95,7 +100,6 @@ int RunExportCalibration(const QStringList& arguments) {
   if (!store) return Fail("export", store.error());
   auto doc = Stored(*store, parser.value(QStringLiteral("probe")).toStdString(), version);
   if (!doc) return Fail("export", doc.error());
-  const std::string path = out.toStdString();
   Status ok;
   switch (*format) {
     case Format::kJson:
@@ -157,8 +161,10 @@ int RunCompare(const QStringList& arguments) {
   if (!b) return Fail("compare", b.error());
   auto report = calibration::CompareCalibrations(a->calibration, b->calibration);
   if (!report) return Fail("compare", report.error());
+  const std::string csv_path = PathValue(parser, QStringLiteral("csv"));
+  if (int rc = RefuseOutput("compare", csv_path, {}); rc != 0) return rc;
   if (parser.isSet(QStringLiteral("csv"))) {
-    if (auto ok = WriteFileAtomically(parser.value(QStringLiteral("csv")).toStdString(),
+    if (auto ok = WriteFileAtomically(csv_path,
                                       calibration::ComparePointsCsv(*report));
         !ok) {
       return Fail("compare", ok.error(), kExitFailure);
@@ -213,7 +219,7 @@ int ImportCalibration(const QStringList& arguments) {
   const QString file = parser.positionalArguments()[0];
   auto format = FormatOf({}, file);
   if (!format) return Fail("import", format.error());
-  const std::string path = file.toStdString();
+  const std::string path = PathBytes(file);
   Result<calibration::CalibrationDocument> doc =
       *format == Format::kJson  ? calibration::ReadCalibrationFile(path)
       : *format == Format::kCsv ? calibration::ReadCalibrationCsvFile(path)

@@ -30,11 +30,12 @@ int RunPcfExport(const QStringList& arguments) {
                     QStringLiteral("OUT.csv")});
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
-  const QString pcf_path = parser.value(QStringLiteral("pcf"));
-  const QString out_path = parser.value(QStringLiteral("output"));
-  if (pcf_path.isEmpty() || out_path.isEmpty()) {
+  const std::string pcf_path = PathValue(parser, QStringLiteral("pcf"));
+  const std::string out_path = PathValue(parser, QStringLiteral("output"));
+  if (pcf_path.empty() || out_path.empty()) {
     return FailUsage("pcf-export", QStringLiteral("--pcf and -o are required"));
   }
+  if (int rc = RefuseOutput("pcf-export", out_path, {pcf_path}); rc != 0) return rc;
   const QString which = parser.value(QStringLiteral("points"));
   if (which != QStringLiteral("validation") && which != QStringLiteral("calibration")) {
     return FailUsage("pcf-export", QStringLiteral("--points is validation or calibration"));
@@ -43,7 +44,7 @@ int RunPcfExport(const QStringList& arguments) {
   if (!max_cone || !(*max_cone > 0.0)) {
     return FailUsage("pcf-export", QStringLiteral("--max-cone must be a positive number"));
   }
-  auto pcf = calibration::ReadPcfFile(pcf_path.toStdString());
+  auto pcf = calibration::ReadPcfFile(pcf_path);
   if (!pcf) return Fail("pcf-export", pcf.error());
   const ProbeDescription probe = calibration::ProbeFromPcf(*pcf);
   const calibration::SpeedData data = calibration::SpeedDataFromPcf(*pcf, probe.ports);
@@ -70,11 +71,11 @@ int RunPcfExport(const QStringList& arguments) {
     out +=
         "," + FormatNumber(pts.reference_abs[i]) + "," + FormatNumber(pts.temperature_k[i]) + "\n";
   }
-  if (auto ok = WriteFileAtomically(out_path.toStdString(), out); !ok) {
+  if (auto ok = WriteFileAtomically(out_path, out); !ok) {
     return Fail("pcf-export", ok.error(), kExitFailure);
   }
   std::fprintf(stderr, "probecal pcf-export: %zu %s points -> %s\n", pts.size(), qPrintable(which),
-               qPrintable(out_path));
+               out_path.c_str());
   return kExitOk;
 }
 

@@ -104,10 +104,14 @@ int RunFit(const QStringList& arguments) {
 
   std::vector<calibration::SpeedData> speeds;
   std::vector<std::string> sources;
+  for (const QString& f : files) sources.push_back(PathBytes(f));
+  if (int rc = RefuseOutput("fit", PathValue(parser, QStringLiteral("output")), sources); rc != 0) {
+    return rc;
+  }
   ProbeDescription probe;
   std::set<long> machs;
-  for (const QString& f : files) {
-    auto pcf = calibration::ReadPcfFile(f.toStdString());
+  for (const std::string& f : sources) {
+    auto pcf = calibration::ReadPcfFile(f);
     if (!pcf) return Fail("fit", pcf.error());
     if (speeds.empty()) {
       probe = calibration::ProbeFromPcf(*pcf);
@@ -123,7 +127,6 @@ int RunFit(const QStringList& arguments) {
                                pcf->source, 0, -1});
     }
     speeds.push_back(calibration::SpeedDataFromPcf(*pcf, probe.ports));
-    sources.push_back(f.toStdString());
   }
   if (parser.isSet(QStringLiteral("tip-diameter-mm"))) {
     bool ok = false;
@@ -138,7 +141,7 @@ int RunFit(const QStringList& arguments) {
 
   // A calibration that misses its acceptance gate is reported but never written.
   const std::string out_path =
-      fit->gate.passed ? parser.value(QStringLiteral("output")).toStdString() : std::string();
+      fit->gate.passed ? PathValue(parser, QStringLiteral("output")) : std::string();
   if (!out_path.empty()) {
     const auto doc = calibration::MakeDocument(*fit, MakeProvenance(sources, arguments));
     if (auto ok = WriteFileAtomically(out_path, calibration::WriteCalibrationJson(doc)); !ok) {

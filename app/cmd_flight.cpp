@@ -76,8 +76,17 @@ int RunProcess(const QStringList& arguments) {
   if (config_path.isEmpty() || out_path.isEmpty()) {
     return FailUsage(kCommand, QStringLiteral("--config and -o are required"));
   }
-  auto config = flight::ReadFlightConfig(config_path.toStdString());
+  auto config = flight::ReadFlightConfig(PathBytes(config_path));
   if (!config) return Fail(kCommand, config.error());
+  const std::string out_file = PathBytes(out_path);
+  const std::string csv_file = PathValue(parser, QStringLiteral("csv"));
+  for (const std::string& out : {out_file, csv_file}) {
+    if (int rc = RefuseOutput(kCommand, out, FlightInputs(*config)); rc != 0) return rc;
+  }
+  if (!csv_file.empty() && std::filesystem::weakly_canonical(csv_file) ==
+                               std::filesystem::weakly_canonical(out_file)) {
+    return FailUsage(kCommand, QStringLiteral("-o and --csv name the same file"));
+  }
   auto cal = ResolveCalibration(*config, parser);
   if (!cal) return Fail(kCommand, cal.error());
   const auto t0 = std::chrono::steady_clock::now();
@@ -96,8 +105,7 @@ int RunProcess(const QStringList& arguments) {
   const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, corrections);
   const flight::WindSeries& wind = product->result.wind;
   const auto t1 = std::chrono::steady_clock::now();
-  if (auto ok = WriteWindFiles(out_path.toStdString(),
-                               parser.value(QStringLiteral("csv")).toStdString(), wind, prov);
+  if (auto ok = WriteWindFiles(out_file, csv_file, wind, prov);
       !ok) {
     return Fail(kCommand, ok.error(), kExitFailure);
   }

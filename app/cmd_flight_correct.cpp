@@ -201,8 +201,28 @@ int RunFlightCorrect(const QStringList& arguments) {
     return FailUsage(kCommand, QStringLiteral("--reference-average >= 0"));
   }
 
-  auto config = flight::ReadFlightConfig(config_path.toStdString());
+  auto config = flight::ReadFlightConfig(PathBytes(config_path));
   if (!config) return Fail(kCommand, config.error());
+  // Every output is checked, and the library opened, before anything is written: a run that
+  // fails leaves no output behind (issue 17).
+  for (const QString& name : {QStringLiteral("output"), QStringLiteral("csv")}) {
+    if (int rc = RefuseOutput(kCommand, PathValue(parser, name), FlightInputs(*config)); rc) {
+      return rc;
+    }
+  }
+  if (const std::string dir = PathValue(parser, QStringLiteral("evidence")); !dir.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+      return Fail(kCommand, Error{ErrorCode::kInvalidArgument,
+                                  "--evidence: exists and is not a folder", dir, 0, -1});
+    }
+  }
+  std::optional<calibration::ProbeStore> library;
+  if (parser.isSet(QStringLiteral("store"))) {
+    auto store = OpenStore(parser, calibration::ProbeStore::Access::kCreate);
+    if (!store) return Fail(kCommand, store.error());
+    library.emplace(std::move(*store));
+  }
   auto cal = ResolveCalibration(*config, parser);
   if (!cal) return Fail(kCommand, cal.error());
   const auto progress = StderrProgress(parser.isSet(QStringLiteral("progress")));
@@ -249,22 +269,20 @@ int RunFlightCorrect(const QStringList& arguments) {
                   summary->method.c_str(), p.delta_theta_deg, p.delta_phi_deg, p.delta_gamma_deg,
                   p.zeta, p.delta_t_s);
     const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, {text});
-    if (auto ok = WriteWindFiles(out_path.toStdString(),
-                                 parser.value(QStringLiteral("csv")).toStdString(), corrected->wind,
-                                 prov);
+    if (auto ok = WriteWindFiles(PathBytes(out_path), PathValue(parser, QStringLiteral("csv")),
+                                 corrected->wind, prov);
         !ok) {
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
   if (!evidence_dir.isEmpty()) {
-    if (auto ok = WriteEvidenceFiles(evidence_dir.toStdString(), evidence); !ok) {
+    if (auto ok = WriteEvidenceFiles(PathBytes(evidence_dir), evidence); !ok) {
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
   std::optional<calibration::AircraftBiasRecord> stored;
-  if (parser.isSet(QStringLiteral("store"))) {
-    auto store = OpenStore(parser);
-    if (!store) return Fail(kCommand, store.error());
+  if (library) {
+    calibration::ProbeStore* store = &*library;
     calibration::AircraftBiasRecord r;
     r.aircraft = parser.isSet(QStringLiteral("aircraft"))
                      ? parser.value(QStringLiteral("aircraft")).toStdString()

@@ -200,6 +200,12 @@ int RunFlightProfile(const QStringList& arguments) {
   const auto progress = StderrProgress(parser.isSet(QStringLiteral("progress")));
   auto in = LoadWind(config_path.toStdString(), parser, *record, correct, progress);
   if (!in) return Fail(kCommand, in.error());
+  for (const QString& name :
+       {QStringLiteral("output"), QStringLiteral("csv"), QStringLiteral("spectra")}) {
+    if (int rc = RefuseOutput(kCommand, PathValue(parser, name), FlightInputs(in->config)); rc) {
+      return rc;
+    }
+  }
   auto prof = ProfileOf(*in, *spans);
   if (!prof) return Fail(kCommand, prof.error().At(config_path.toStdString()));
   std::optional<FlightInput> other;
@@ -215,13 +221,13 @@ int RunFlightProfile(const QStringList& arguments) {
 
   const flight::WindProvenance prov =
       MakeProvenance(in->config, in->calibration, arguments, in->corrections);
-  if (auto ok = output::WriteProfileNetcdf(out_path.toStdString(), *prof, prov); !ok) {
+  if (auto ok = output::WriteProfileNetcdf(PathBytes(out_path), *prof, prov); !ok) {
     return Fail(kCommand, ok.error(), kExitFailure);
   }
   if (const QString csv = parser.value(QStringLiteral("csv")); !csv.isEmpty()) {
-    if (auto ok = WriteFileAtomically(csv.toStdString(), output::WriteProfileCsv(*prof)); !ok) {
+    if (auto ok = WriteFileAtomically(PathBytes(csv), output::WriteProfileCsv(*prof)); !ok) {
       std::error_code ec;
-      std::filesystem::remove(out_path.toStdString(), ec);  // nothing half-written
+      std::filesystem::remove(PathBytes(out_path), ec);  // nothing half-written
       return Fail(kCommand, ok.error(), kExitFailure);
     }
   }
@@ -240,7 +246,7 @@ int RunFlightProfile(const QStringList& arguments) {
     }
     const profile::LevelStatisticsOptions defaults;
     if (auto ok = WriteFileAtomically(
-            spectra.toStdString(),
+            PathBytes(spectra),
             output::WriteSpectraCsv(*prof, defaults.inertial_lo_hz, defaults.inertial_hi_hz,
                                     response ? &*response : nullptr));
         !ok) {

@@ -75,7 +75,9 @@ int RunExport(QStringList arguments) {
       !parser.isSet(QStringLiteral("output"))) {
     return FailUsage("log export", QStringLiteral("give FILE, --messages and -o"));
   }
-  const std::string path = file.toStdString();
+  const std::string path = PathBytes(file);
+  const std::string out = PathValue(parser, QStringLiteral("output"));
+  if (int rc = RefuseOutput("log export", out, {path}); rc != 0) return rc;
   std::vector<std::string> names;
   for (const QString& m :
        parser.value(QStringLiteral("messages")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
@@ -85,7 +87,6 @@ int RunExport(QStringList arguments) {
   if (!log) return Fail("log export", log.error());
   auto csv = logs::ExportMergedCsv(*log, names);
   if (!csv) return Fail("log export", csv.error().At(path));
-  const std::string out = parser.value(QStringLiteral("output")).toStdString();
   if (auto ok = WriteFileAtomically(out, *csv); !ok)
     return Fail("log export", ok.error(), kExitFailure);
   std::fprintf(stderr, "probecal log export: %zu messages -> %s (%zu bytes)\n", names.size(),

@@ -80,7 +80,7 @@ int ProbeAdd(const QStringList& arguments) {
   }
   p.geometry = parser.value(QStringLiteral("geometry")).toStdString();
   p.notes = parser.value(QStringLiteral("notes")).toStdString();
-  auto store = OpenStore(parser);
+  auto store = OpenStore(parser, calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("probe add", store.error());
   auto added = store->AddProbe(p);
   if (!added) return Fail("probe add", added.error());
@@ -199,7 +199,7 @@ int RunCalibrations(const QStringList& arguments) {
   if (!parser.isSet(QStringLiteral("probe"))) {
     return FailUsage("calibrations", QStringLiteral("--probe NAME is required"));
   }
-  auto store = OpenStore(parser);
+  auto store = OpenStore(parser, calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("calibrations", store.error());
   auto probe = store->FindProbe(parser.value(QStringLiteral("probe")).toStdString());
   if (!probe) return Fail("calibrations", probe.error());

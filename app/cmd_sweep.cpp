@@ -104,7 +104,7 @@ int RunSweep(const QStringList& arguments) {
     return kExitOk;
   }
 
-  auto store = OpenStore(parser);
+  auto store = OpenStore(parser, resume ? calibration::ProbeStore::Access::kExisting : calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("sweep", store.error());
   calibration::SweepRecord record;
   if (resume) {

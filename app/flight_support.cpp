@@ -122,6 +122,17 @@ Result<std::optional<calibration::AircraftBiasRecord>> StoredBiases(
   return std::optional<calibration::AircraftBiasRecord>(std::move(*found));
 }
 
+std::vector<std::string> FlightInputs(const flight::FlightConfig& config) {
+  std::vector<std::string> files;
+  for (const std::filesystem::path* p :
+       {&config.source, &config.probe_daq.file, &config.ins.file, &config.autopilot.file,
+        &config.ptu.file, &config.sonic.file, &config.calibration.file,
+        &config.calibration.database, &config.truth}) {
+    if (!p->empty()) files.push_back(p->string());
+  }
+  return files;
+}
+
 flight::BiasParameters ToBiases(const calibration::AircraftBiasRecord& r) {
   flight::BiasParameters b;
   b.delta_theta_deg = r.delta_theta_deg;

@@ -38,6 +38,10 @@ flight::WindProvenance MakeProvenance(const flight::FlightConfig& config,
                                       const QStringList& arguments,
                                       const std::vector<std::string>& more_corrections = {});
 
+// Every file a flight reads (the configuration, its streams, calibration, library and truth):
+// what an output must not replace.
+std::vector<std::string> FlightInputs(const flight::FlightConfig& config);
+
 // The NetCDF (altitude on the INS's ellipsoid) and, unless csv_path is empty, the CSV; when the
 // CSV fails the NetCDF is removed again: nothing half-written. Errors name the file.
 Status WriteWindFiles(const std::string& netcdf_path, const std::string& csv_path,

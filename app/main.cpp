@@ -8,6 +8,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "probecal/core/temporary_files.hpp"
 
 namespace {
 
@@ -41,8 +42,11 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  probecal::app::KeepRawArguments(argc, argv);
   if (argc == 1 || std::string_view(argv[1]) == "gui") return probecal::app::RunGui(argc, argv);
   if (std::string_view(argv[1]) == "report") return probecal::app::RunReport(argc, argv);
+  // A headless command killed by SIGTERM/SIGINT/SIGHUP leaves no temporary behind.
+  probecal::RemoveTemporariesOnSignals();
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName(QStringLiteral("probecal"));
   QCoreApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));

@@ -8,7 +8,11 @@
 namespace probecal::app {
 
 void AddDbOption(QCommandLineParser& parser);
-// --db PATH, else the default database (XDG data directory).
-Result<calibration::ProbeStore> OpenStore(const QCommandLineParser& parser);
+// --db PATH, else the default database (XDG data directory). Only the commands that put
+// something into the library (probe add, import, sweep) pass kCreate; they say when they
+// created it.
+Result<calibration::ProbeStore> OpenStore(
+    const QCommandLineParser& parser,
+    calibration::ProbeStore::Access access = calibration::ProbeStore::Access::kExisting);
 
 }  // namespace probecal::app

@@ -10,6 +10,7 @@ add_library(probecal_core
   src/error.cpp
   src/file_io.cpp
   src/file_buffer.cpp
+  src/temporary_files.cpp
   src/flow_angles.cpp
   src/local_surface.cpp
   src/polynomial_surface.cpp

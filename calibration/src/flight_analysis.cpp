@@ -72,7 +72,8 @@ Result<ResolvedCalibration> ResolveFlightCalibration(
     r.source = c.file.string();
     return r;
   }
-  auto store = ProbeStore::Open(c.database.empty() ? default_database : c.database);
+  auto store = ProbeStore::Open(c.database.empty() ? default_database : c.database,
+                                ProbeStore::Access::kExisting);
   if (!store) return std::unexpected(store.error());
   auto probe = store->FindProbe(c.probe);
   if (!probe) return std::unexpected(probe.error().At(config.source.string()));

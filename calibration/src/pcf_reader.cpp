@@ -38,7 +38,7 @@ std::string Lower(std::string_view text) {
 // or not; the layout does not): Theta, Phi, P1..P<NP>, Pt, Ps (absolute), T. Units come from each
 // header's brackets, else from the Units= line (pressure first, temperature second).
 Result<Columns> MapColumns(const text::Line& line, int ports, std::string_view units_line,
-                           const std::string& src) {
+                           std::int64_t units_line_number, const std::string& src) {
   auto fields = text::SplitFields(line.text, '\t');
   while (!fields.empty() && fields.back().empty()) fields.pop_back();
   const std::size_t expected = static_cast<std::size_t>(ports) + 5;
@@ -79,6 +79,17 @@ Result<Columns> MapColumns(const text::Line& line, int ports, std::string_view u
           src, line.number,
           "column " + std::to_string(col + 1) + " '" + fields[col] + "': " + u.error().message);
     }
+    // Brackets and the Units= line must agree: a silent choice between two stated units would
+    // scale every pressure by the wrong factor.
+    if (!h.unit.empty() && !default_units.empty()) {
+      const auto stated = units::ParsePressureUnit(default_pressure);
+      if (stated && *stated != *u) {
+        return MakeParseError(src, line.number,
+                              "column " + std::to_string(col + 1) + " '" + fields[col] +
+                                  "' contradicts Units=" + default_pressure + " (line " +
+                                  std::to_string(units_line_number) + ")");
+      }
+    }
     c.scale[col] = units::PascalPer(*u);
   }
   const text::ColumnHeader t = text::ParseColumnHeader(fields[c.temperature]);
@@ -100,6 +111,7 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
   const auto lines = text::SplitLines(bytes);
   if (lines.empty()) return MakeParseError(src, 0, "empty file");
   int nhl = 0, cal_pts = -1, tst_pts = -1;
+  std::int64_t nhl_line = 0, cal_line = 0, tst_line = 0, np_line = 0, units_line_number = 0;
   std::size_t i = 0;
   std::string units_line;
   const std::string_view first = text::Trim(lines[0].text);
@@ -127,14 +139,15 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
       return {};
     };
     Status ok;
+    const std::int64_t at = lines[i].number;
     if (key == "NHL")
-      ok = as_int(nhl);
+      ok = as_int(nhl), nhl_line = at;
     else if (key == "CalPts")
-      ok = as_int(cal_pts);
+      ok = as_int(cal_pts), cal_line = at;
     else if (key == "TstPts")
-      ok = as_int(tst_pts);
+      ok = as_int(tst_pts), tst_line = at;
     else if (key == "NP")
-      ok = as_int(f.ports);
+      ok = as_int(f.ports), np_line = at;
     else if (key == "Serial")
       f.serial = value;
     else if (key == "Date")
@@ -144,7 +157,7 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
     else if (key == "PortNumbering")
       f.port_numbering = value;
     else if (key == "Units")
-      units_line = value;
+      units_line = value, units_line_number = at;
     else if (key == "Mach") {
       auto m = text::ParseDouble(value);
       if (!m || !(*m >= 0.0 && *m < 1.0)) {
@@ -160,21 +173,33 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
     return MakeParseError(src, lines[i].number, "header lacks CalPts or TstPts");
   }
   if (f.ports < 5 || f.ports > 6) {
-    return MakeParseError(src, lines[i].number,
+    return MakeParseError(src, np_line != 0 ? np_line : lines[i].number,
                           "NP=" + std::to_string(f.ports) + ": only five-hole probes (NP 5 or 6)");
   }
   if (nhl != 0 && lines[i].number != nhl) {
-    return MakeParseError(src, lines[i].number,
+    return MakeParseError(src, nhl_line,
                           "column header found on line " + std::to_string(lines[i].number) +
                               " but NHL=" + std::to_string(nhl));
   }
-  auto columns = MapColumns(lines[i], f.ports, units_line, src);
+  auto columns = MapColumns(lines[i], f.ports, units_line, units_line_number, src);
   if (!columns) return std::unexpected(columns.error());
   const Columns& c = *columns;
   ++i;
 
   const std::size_t expected =
       static_cast<std::size_t>(cal_pts) + static_cast<std::size_t>(tst_pts);
+  // The counts are promises of the header, not facts: the file must prove them (a CalPts of 2e9
+  // in a 61 kB file must not allocate 2e9 points).
+  const std::size_t data_lines = lines.size() - i;
+  if (expected > data_lines) {
+    const bool cal_wrong = static_cast<std::size_t>(cal_pts) > data_lines;
+    return MakeParseError(src, cal_wrong ? cal_line : tst_line,
+                          std::string(cal_wrong ? "CalPts " + std::to_string(cal_pts)
+                                                : "TstPts " + std::to_string(tst_pts)) +
+                              ": the header promises " + std::to_string(expected) +
+                              " rows but the file holds " + std::to_string(data_lines) +
+                              " lines after the column header");
+  }
   std::vector<PcfPoint> points;
   points.reserve(expected);
   for (; i < lines.size(); ++i) {
@@ -204,6 +229,12 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
     p.total_pa = v[c.total] * c.scale[c.total];
     p.static_abs_pa = v[c.static_abs] * c.scale[c.static_abs];
     p.temperature_k = units::ToKelvin(v[c.temperature], c.t_unit);
+    bool finite = std::isfinite(p.total_pa) && std::isfinite(p.static_abs_pa) &&
+                  std::isfinite(p.temperature_k);
+    for (int k = 0; k < f.ports; ++k) finite = finite && std::isfinite(p.port_pa[k]);
+    if (!finite) {
+      return MakeParseError(src, lines[i].number, "a pressure or temperature overflows in SI units");
+    }
     if (!(p.cone_deg >= 0.0 && p.cone_deg < 90.0) || !(p.static_abs_pa > 0.0) ||
         !(p.temperature_k > 0.0)) {
       return MakeParseError(src, lines[i].number,

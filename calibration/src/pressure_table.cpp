@@ -74,6 +74,15 @@ Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_vie
   }
   if (i >= lines.size()) return MakeParseError(src, 0, "empty file (no header line)");
   const text::Line& header = lines[i];
+  // A header names a few dozen columns; a line of megabytes is not one (a 200 MB one-line file
+  // took 3 GB to be told "empty column name").
+  constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
+  if (header.text.size() > kMaxHeaderBytes) {
+    return MakeParseError(src, header.number,
+                          "line is " + std::to_string(header.text.size()) +
+                              " bytes long: not a header line (at most " +
+                              std::to_string(kMaxHeaderBytes) + ")");
+  }
   const char delim = text::GuessDelimiter(header.text);
   const auto names = text::SplitFields(header.text, delim);
   std::vector<ColumnRole> roles;

@@ -7,7 +7,8 @@ namespace probecal::text {
 
 std::vector<Line> SplitLines(std::string_view bytes) {
   std::vector<Line> lines;
-  std::size_t start = 0;
+  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first line.
+  std::size_t start = bytes.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   std::int64_t number = 1;
   const std::size_t n = bytes.size();
   while (start < n) {

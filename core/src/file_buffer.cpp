@@ -1,5 +1,7 @@
 #include "probecal/core/file_buffer.hpp"
 
+#include "probecal/core/file_io.hpp"
+
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -66,7 +68,9 @@ Result<FileBuffer> FileBuffer::Read(const std::filesystem::path& path) {
   if (::fstat(fd, &st) != 0) {
     return std::unexpected(IoError(path, std::string("cannot stat: ") + std::strerror(errno)));
   }
-  if (S_ISDIR(st.st_mode)) return std::unexpected(IoError(path, "is a directory, not a file"));
+  if (auto ok = CheckInputKind(path, st); !ok) return std::unexpected(ok.error());
+  const std::size_t limit =
+      (S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : 0) + kMaxStreamInputBytes;
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   FileBuffer out;
   // One byte more than the reported size, so that a file read to its end needs no second buffer
@@ -75,6 +79,12 @@ Result<FileBuffer> FileBuffer::Read(const std::filesystem::path& path) {
       S_ISREG(st.st_mode) && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) + 1 : kChunk;
   if (!out.Reserve(first)) return std::unexpected(IoError(path, "out of memory for the file"));
   for (;;) {
+    if (out.size_ == out.capacity_ && out.capacity_ >= limit) {
+      return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                   "more than " + std::to_string(limit >> 20) +
+                                       " MiB: not an input this program reads",
+                                   path.string(), 0, -1});
+    }
     if (out.size_ == out.capacity_ && !out.Reserve(2 * out.capacity_)) {
       return std::unexpected(IoError(path, "out of memory for the file"));
     }

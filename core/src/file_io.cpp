@@ -1,91 +1,156 @@
 #include "probecal/core/file_io.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace probecal {
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
-Result<std::string> ReadFileBytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return std::unexpected(
-        Error{ErrorCode::kIo, "is a directory, not a file", path.string(), 0, -1});
+#include "probecal/core/temporary_files.hpp"
+
+namespace probecal {
+namespace {
+
+Error IoError(const std::filesystem::path& path, std::string message,
+              ErrorCode code = ErrorCode::kIo) {
+  return Error{code, std::move(message), path.string(), 0, -1};
+}
+
+std::string Errno(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
+
+// Closes a descriptor on every path out of a function.
+struct Descriptor {
+  int fd = -1;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return std::unexpected(Error{
-        ErrorCode::kIo, std::string("cannot open: ") + std::strerror(errno), path.string(), 0, -1});
+};
+
+}  // namespace
+
+Status CheckInputKind(const std::filesystem::path& path, const struct stat& st) {
+  if (S_ISDIR(st.st_mode)) return std::unexpected(IoError(path, "is a directory, not a file"));
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode)) {
+    return std::unexpected(IoError(path, "is a device or socket, not a file",
+                                   ErrorCode::kInvalidArgument));
+  }
+  return {};
+}
+
+Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t max_bytes) {
+  Descriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (in.fd < 0) return std::unexpected(IoError(path, Errno("cannot open")));
+  struct stat st {};
+  if (::fstat(in.fd, &st) != 0) return std::unexpected(IoError(path, Errno("cannot stat")));
+  if (auto ok = CheckInputKind(path, st); !ok) return std::unexpected(ok.error());
+  if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > max_bytes) {
+    return std::unexpected(IoError(path,
+                                   std::to_string(st.st_size >> 20) + " MiB: larger than the " +
+                                       std::to_string(max_bytes >> 20) +
+                                       " MiB a document of this kind may be",
+                                   ErrorCode::kInvalidArgument));
   }
   // Straight into the string, sized from the file when it has a size (one byte more, so that a
-  // whole read already sees the end; a stringstream copied a 70 MB DAQ file twice), then on in
-  // chunks for whatever follows (pipes, /proc files, growing files).
+  // whole read already sees the end), then on in chunks for whatever follows (pipes, /proc
+  // files, growing files) up to kMaxStreamInputBytes beyond the size.
+  const bool sized = S_ISREG(st.st_mode) && st.st_size > 0;
+  const std::size_t limit =
+      std::min(max_bytes, (sized ? static_cast<std::size_t>(st.st_size) : std::size_t{0}) +
+                              kMaxStreamInputBytes);
   std::string bytes;
-  const auto size = std::filesystem::is_regular_file(path, ec)
-                        ? std::filesystem::file_size(path, ec)
-                        : std::uintmax_t{0};
   std::size_t used = 0;
-  std::size_t want = ec || size == 0 ? std::size_t{0} : static_cast<std::size_t>(size) + 1;
+  std::size_t want = sized ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{0};
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   for (;;) {
     if (want == 0) want = kChunk;
+    if (used + want > limit) {
+      return std::unexpected(IoError(path, "more than " + std::to_string(limit >> 20) +
+                                               " MiB: not an input this program reads",
+                                     ErrorCode::kInvalidArgument));
+    }
     bytes.resize(used + want);
-    in.read(bytes.data() + used, static_cast<std::streamsize>(want));
-    const auto got = static_cast<std::size_t>(in.gcount());
+    std::size_t got = 0;
+    while (got < want) {
+      const ssize_t r = ::read(in.fd, bytes.data() + used + got, want - got);
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) return std::unexpected(IoError(path, Errno("read error")));
+      if (r == 0) break;
+      got += static_cast<std::size_t>(r);
+    }
     used += got;
-    if (got < want || in.eof()) break;
+    if (got < want) break;
     want = 0;
   }
-  if (in.bad()) return std::unexpected(Error{ErrorCode::kIo, "read error", path.string(), 0, -1});
   bytes.resize(used);
   return bytes;
 }
 
-Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::string tmpl = (dir / ("." + path.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) {
-    return std::unexpected(Error{ErrorCode::kIo,
-                                 std::string("cannot create output: ") + std::strerror(errno),
-                                 path.string(), 0, -1});
+Result<std::filesystem::path> ResolveOutputTarget(const std::filesystem::path& output) {
+  std::error_code ec;
+  const auto link = std::filesystem::symlink_status(output, ec);
+  std::filesystem::path target = output;
+  if (!ec && std::filesystem::is_symlink(link)) {
+    // Write where the link points (a dangling link: the file it names), so the link survives.
+    target = std::filesystem::weakly_canonical(output, ec);
+    if (ec) return std::unexpected(IoError(output, "cannot resolve the link: " + ec.message()));
   }
-  auto fail = [&](const char* what) -> Status {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmpl.c_str());
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    return std::unexpected(IoError(output,
+                                   S_ISDIR(st.st_mode)
+                                       ? "is a folder; give a file name as the output"
+                                       : "is not a regular file (a device, FIFO or socket); "
+                                         "outputs are written only to regular files",
+                                   ErrorCode::kInvalidArgument));
+  }
+  return target;
+}
+
+Status CheckOutputPath(const std::filesystem::path& output,
+                       std::span<const std::filesystem::path> inputs) {
+  auto target = ResolveOutputTarget(output);
+  if (!target) return std::unexpected(target.error());
+  struct stat out {};
+  if (::stat(target->c_str(), &out) == 0) {
+    for (const auto& input : inputs) {
+      struct stat in {};
+      if (!input.empty() && ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev &&
+          in.st_ino == out.st_ino) {
+        return std::unexpected(IoError(output,
+                                       "the output would replace an input (" + input.string() +
+                                           "); choose another output path",
+                                       ErrorCode::kInvalidArgument));
+      }
+    }
+  }
+  const std::filesystem::path dir = target->has_parent_path() ? target->parent_path() : ".";
+  struct stat d {};
+  if (::stat(dir.c_str(), &d) != 0 || !S_ISDIR(d.st_mode)) {
     return std::unexpected(
-        Error{ErrorCode::kIo, std::string(what) + ": " + std::strerror(err), path.string(), 0, -1});
-  };
+        IoError(output, "the folder " + dir.string() + " does not exist",
+                ErrorCode::kInvalidArgument));
+  }
+  return {};
+}
+
+Status WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  auto target = ResolveOutputTarget(path);
+  if (!target) return std::unexpected(target.error());
+  TemporaryOutput tmp;
+  if (auto ok = tmp.Create(*target); !ok) return std::unexpected(ok.error().At(path.string()));
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    const ssize_t w = ::write(tmp.fd(), bytes.data() + done, bytes.size() - done);
     if (w < 0) {
       if (errno == EINTR) continue;
-      return fail("write failed");
+      return std::unexpected(IoError(path, Errno("write failed")));
     }
     done += static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0) return fail("fsync failed");
-  // mkstemp creates 0600; give the file the usual permissions (umask applies).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0) {
-    ::unlink(tmpl.c_str());
-    return std::unexpected(Error{ErrorCode::kIo, "close failed", path.string(), 0, -1});
-  }
-  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    return std::unexpected(Error{
-        ErrorCode::kIo, std::string("rename failed: ") + std::strerror(err), path.string(), 0, -1});
-  }
+  if (auto ok = tmp.Commit(); !ok) return std::unexpected(ok.error().At(path.string()));
   return {};
 }
 

@@ -102,6 +102,11 @@ Result<OrderSelection> SelectOrdersByCrossValidation(const SurfaceSamples& s,
   if (auto ok = options.Validate(); !ok) return std::unexpected(ok.error());
   if (auto ok = CheckSamples(s); !ok) return std::unexpected(ok.error());
   const std::size_t n = s.x.size();
+  if (static_cast<std::size_t>(options.folds) > n) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     std::to_string(options.folds) + "-fold cross-validation of " +
+                         std::to_string(n) + " points: give at most one fold per point (folds)");
+  }
   const Eigen::Index m = s.outputs->cols();
   const int n_orders = options.max_order - options.min_order + 1;
   const std::vector<int> fold = AssignFolds(n, options.folds, options.seed);

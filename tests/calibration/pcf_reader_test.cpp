@@ -77,8 +77,13 @@ TEST(PcfReader, Errors) {
   // Non-numeric field on line 7.
   ExpectError(Header(1, 0) + kColumns + "1.0\tx\t5.0\t2.6\t2.5\t2.5\t2.6\t5.0\t711.5\t14.8\n", 7,
               "'x' is not a finite number");
-  // Fewer rows than promised: reported on the last line.
-  ExpectError(Header(2, 1) + kColumns + kRow, 7, "promises 3 rows");
+  // Fewer rows than promised: reported on the count's line, before anything is allocated from
+  // it (issue 17: CalPts=2000000000 in a 61 kB file).
+  ExpectError(Header(2, 1) + kColumns + kRow, 3, "CalPts 2: the header promises 3 rows");
+  ExpectError(Header(0, 2000000000) + kColumns + kRow, 4, "TstPts 2000000000");
+  // Brackets contradicting the Units= line (issue 17).
+  ExpectError("FileType=PCF\nNHL=7\nCalPts=1\nTstPts=0\nNP=5\nUnits=Pa C\n" + kColumns + kRow,
+              7, "contradicts Units=Pa (line 6)");
   // Missing column.
   ExpectError(Header(1, 0) + "Theta[deg]\tPhi[deg]\tP1[Torr]\n" + kRow, 6, "expected 10 columns");
   // Unknown unit.
@@ -93,7 +98,7 @@ TEST(PcfReader, Errors) {
               6, "starts with Theta");
   // Bad header count.
   ExpectError("FileType=PCF\nCalPts=abc\n", 2, "CalPts");
-  ExpectError("FileType=PCF\nNHL=9\nCalPts=0\nTstPts=0\nNP=5\n" + kColumns, 6, "NHL=9");
+  ExpectError("FileType=PCF\nNHL=9\nCalPts=0\nTstPts=0\nNP=5\n" + kColumns, 2, "NHL=9");
 }
 
 // The Makani encoding of the same format (REFERENCE 4.1): CRLF, header lines padded with tabs,

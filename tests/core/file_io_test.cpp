@@ -150,14 +150,15 @@ TEST(FileIo, WriteIntoMissingDirectoryFailsCleanly) {
   EXPECT_EQ(dir.EntryCount(), 0);
 }
 
-TEST(FileIo, FailedRenameKeepsTheOldTarget) {
+TEST(FileIo, AFolderInPlaceOfTheTargetIsRefusedAndKept) {
   const TempDir dir;
-  // A non-empty directory in place of the target: rename(2) fails, the temporary is removed.
+  // A non-empty directory in place of the target: refused before anything is written.
   const fs::path target = dir.path() / "occupied";
   fs::create_directories(target / "child");
   auto status = WriteFileAtomically(target, "data");
   ASSERT_FALSE(status.has_value());
-  EXPECT_EQ(status.error().code, ErrorCode::kIo);
+  EXPECT_EQ(status.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(status.error().message.find("folder"), std::string::npos);
   EXPECT_TRUE(fs::is_directory(target / "child"));
   EXPECT_EQ(dir.EntryCount(), 1);
 }

@@ -268,7 +268,15 @@ TEST(SurfaceFitErrors, BadInputsReturnErrors) {
 
   EXPECT_FALSE(SelectOrdersByCrossValidation({x, y_short, &z}, scaling, {}).has_value());
   EXPECT_FALSE(SelectOrdersByCrossValidation({x, y, &z_nan}, scaling, {}).has_value());
-  auto too_few = SelectOrdersByCrossValidation({x, y, &z}, scaling, {});
+  // More folds than points (issue 17: --folds 1000000000 ran on for minutes).
+  auto many_folds = SelectOrdersByCrossValidation({x, y, &z}, scaling, {});
+  ASSERT_FALSE(many_folds.has_value());
+  EXPECT_EQ(many_folds.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(many_folds.error().message.find("10-fold cross-validation of 5 points"),
+            std::string::npos);
+  OrderSelectionOptions five_folds;
+  five_folds.folds = 5;
+  auto too_few = SelectOrdersByCrossValidation({x, y, &z}, scaling, five_folds);
   ASSERT_FALSE(too_few.has_value());
   EXPECT_EQ(too_few.error().code, ErrorCode::kNumerical);
 }

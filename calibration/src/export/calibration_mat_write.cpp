@@ -13,6 +13,8 @@
 #include "export_common.hpp"
 #include "mat_support.hpp"
 #include "probecal/calibration/calibration_mat.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/temporary_files.hpp"
 
 namespace probecal::calibration {
 namespace {
@@ -226,7 +228,7 @@ std::unexpected<Error> IoError(const std::filesystem::path& path, const std::str
   return std::unexpected(Error{ErrorCode::kIo, what, path.string(), 0, -1});
 }
 
-// matio writes `var` to `tmp`; the file is flushed to disk and given the usual permissions.
+// matio writes `var` to `tmp`.
 Status SaveTemporary(matvar_t* var, const std::string& tmp, const std::filesystem::path& path) {
   constexpr const char* kHeader =
       "MATLAB 5.0 MAT-file, written by probecal (probecal.calibration.mat 1)";
@@ -236,15 +238,6 @@ Status SaveTemporary(matvar_t* var, const std::string& tmp, const std::filesyste
     return IoError(path, "matio failed to write the calibration");
   }
   if (Mat_Close(file.release()) != 0) return IoError(path, "matio failed to close the file");
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd < 0) return IoError(path, std::string("cannot reopen output: ") + std::strerror(errno));
-  const bool synced = ::fsync(fd) == 0;
-  const int err = errno;
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  ::close(fd);
-  if (!synced) return IoError(path, std::string("fsync failed: ") + std::strerror(err));
   return {};
 }
 
@@ -257,17 +250,16 @@ Status WriteCalibrationMat(const CalibrationDocument& document, const std::files
   Builder b;
   Var top = DocumentVar(b, document);
   if (auto ok = b.status(); !ok) return std::unexpected(ok.error().At(path.string()));
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::string tmp = (dir / ("." + path.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) return IoError(path, std::string("cannot create output: ") + std::strerror(errno));
-  ::close(fd);
-  Status saved = SaveTemporary(top.get(), tmp, path);
-  if (saved && std::rename(tmp.c_str(), path.c_str()) != 0) {
-    saved = IoError(path, std::string("rename failed: ") + std::strerror(errno));
-  }
-  if (!saved) ::unlink(tmp.c_str());
-  return saved;
+  // Beside the file the path names (through a link), never over a device or FIFO; a signal
+  // during the write removes the temporary.
+  auto target = ResolveOutputTarget(path);
+  if (!target) return std::unexpected(target.error());
+  TemporaryPath tmp;
+  auto tmp_path = tmp.Create(*target);
+  if (!tmp_path) return std::unexpected(tmp_path.error().At(path.string()));
+  if (auto ok = SaveTemporary(top.get(), tmp_path->string(), path); !ok) return ok;
+  if (auto ok = tmp.Commit(); !ok) return std::unexpected(ok.error().At(path.string()));
+  return {};
 }
 
 }  // namespace probecal::calibration

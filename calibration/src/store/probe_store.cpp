@@ -49,9 +49,15 @@ std::filesystem::path ProbeStore::DefaultPath() {
   return home / ".local" / "share" / tail;
 }
 
-Result<ProbeStore> ProbeStore::Open(const std::filesystem::path& path) {
+Result<ProbeStore> ProbeStore::Open(const std::filesystem::path& path, Access access) {
   if (path.empty()) return MakeError(ErrorCode::kInvalidArgument, "empty probe library path");
-  if (path.has_parent_path()) {
+  std::error_code exists_ec;
+  if (access == Access::kExisting && !std::filesystem::exists(path, exists_ec)) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "no such probe library (probe add, import or sweep create one)",
+                                 path.string(), 0, -1});
+  }
+  if (access == Access::kCreate && path.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(path.parent_path(), ec);
     if (ec) {

@@ -247,7 +247,7 @@ Result<SweepPlan> ParseSweepPlan(std::string_view bytes, std::string_view source
 }
 
 Result<SweepPlan> ReadSweepPlan(const std::filesystem::path& path) {
-  auto bytes = ReadFileBytes(path);
+  auto bytes = ReadFileBytes(path, kMaxJsonDocumentBytes);
   if (!bytes) return std::unexpected(bytes.error());
   return ParseSweepPlan(*bytes, path.string());
 }

@@ -345,9 +345,17 @@ Result<FlightConfig> ParseFlightConfig(std::string_view bytes,
 }
 
 Result<FlightConfig> ReadFlightConfig(const std::filesystem::path& path) {
-  auto bytes = ReadFileBytes(path);
+  auto bytes = ReadFileBytes(path, kMaxJsonDocumentBytes);
   if (!bytes) return std::unexpected(bytes.error());
-  return ParseFlightConfig(*bytes, path);
+  auto config = ParseFlightConfig(*bytes, path);
+  // The truth is read only for --json's comparison; a missing one is still a bad config.
+  std::error_code ec;
+  if (config && !config->truth.empty() && !std::filesystem::is_regular_file(config->truth, ec)) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "truth: no such file " + config->truth.string(), path.string(),
+                                 0, -1});
+  }
+  return config;
 }
 
 }  // namespace probecal::flight

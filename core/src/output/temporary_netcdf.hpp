@@ -14,6 +14,8 @@
 #include <string>
 
 #include "probecal/core/error.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/temporary_files.hpp"
 
 namespace probecal::output::detail {
 
@@ -24,18 +26,16 @@ class TemporaryNetcdf {
   explicit TemporaryNetcdf(const std::filesystem::path& target) : target_(target) {}
   ~TemporaryNetcdf() {
     if (ncid_ >= 0) nc_abort(ncid_);
-    if (!path_.empty()) ::unlink(path_.c_str());
   }
   TemporaryNetcdf(const TemporaryNetcdf&) = delete;
   TemporaryNetcdf& operator=(const TemporaryNetcdf&) = delete;
 
   Status Create() {
-    const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : ".";
-    std::string tmpl = (dir / ("." + target_.filename().string() + ".XXXXXX")).string();
-    const int fd = ::mkstemp(tmpl.data());
-    if (fd < 0) return IoError(std::string("cannot create output: ") + std::strerror(errno));
-    ::close(fd);
-    path_ = tmpl;
+    auto resolved = ResolveOutputTarget(target_);
+    if (!resolved) return std::unexpected(resolved.error());
+    auto path = temporary_.Create(*resolved);
+    if (!path) return std::unexpected(path.error().At(target_.string()));
+    path_ = path->string();
     const int status = nc_create(path_.c_str(), NC_NETCDF4 | NC_CLASSIC_MODEL | NC_CLOBBER, &ncid_);
     if (status != NC_NOERR) {
       ncid_ = -1;
@@ -51,21 +51,7 @@ class TemporaryNetcdf {
     const int status = nc_close(ncid_);
     ncid_ = -1;
     if (status != NC_NOERR) return IoError(std::string("close failed: ") + nc_strerror(status));
-    const int fd = ::open(path_.c_str(), O_RDONLY);
-    if (fd < 0 || ::fsync(fd) != 0) {
-      const int err = errno;
-      if (fd >= 0) ::close(fd);
-      return IoError(std::string("fsync failed: ") + std::strerror(err));
-    }
-    ::close(fd);
-    // mkstemp creates 0600; give the file the usual permissions (umask applies).
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::chmod(path_.c_str(), 0666 & ~mask);
-    if (std::rename(path_.c_str(), target_.c_str()) != 0) {
-      return IoError(std::string("rename failed: ") + std::strerror(errno));
-    }
-    path_.clear();
+    if (auto ok = temporary_.Commit(); !ok) return std::unexpected(ok.error().At(target_.string()));
     return {};
   }
 
@@ -75,6 +61,7 @@ class TemporaryNetcdf {
   }
 
   std::filesystem::path target_;
+  TemporaryPath temporary_;
   std::string path_;
   int ncid_ = -1;
 };

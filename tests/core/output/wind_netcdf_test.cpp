@@ -242,13 +242,13 @@ TEST(WindNetcdf, UnwritablePathIsNamedAndNothingIsLeftBehind) {
   EXPECT_NE(s.error().ToString().find(missing.string()), std::string::npos);
   EXPECT_EQ(dir.EntryCount(), 0);
 
-  // The target is a folder: everything is written, the final rename fails, the temporary goes.
+  // The target is a folder: refused before anything is written.
   const fs::path folder = dir.path() / "taken.nc";
   fs::create_directory(folder);
   s = WriteWindNetcdf(folder, SyntheticWindSeries(10), {}, FixedOptions());
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error().file, folder.string());
-  EXPECT_NE(s.error().message.find("rename"), std::string::npos) << s.error().ToString();
+  EXPECT_NE(s.error().message.find("folder"), std::string::npos) << s.error().ToString();
   EXPECT_EQ(dir.EntryCount(), 1);
   EXPECT_TRUE(fs::is_empty(folder));
 }

@@ -300,7 +300,7 @@ Result<RigConfig> ParseRigConfig(std::string_view bytes, std::string_view source
 }
 
 Result<RigConfig> ReadRigConfig(const std::filesystem::path& path) {
-  auto bytes = ReadFileBytes(path);
+  auto bytes = ReadFileBytes(path, kMaxJsonDocumentBytes);
   if (!bytes) return std::unexpected(bytes.error());
   return ParseRigConfig(*bytes, path.string());
 }

@@ -110,9 +110,13 @@ class ProbeStore {
   // $XDG_DATA_HOME/probecal/probecal.db when XDG_DATA_HOME is set and absolute, else
   // $HOME/.local/share/probecal/probecal.db (the password database's home when HOME is unset).
   static std::filesystem::path DefaultPath();
-  // Opens (creating the file and its folder if needed) and migrates to the current schema.
-  // A file that is not a probecal database, or from a newer schema, is an error naming it.
-  static Result<ProbeStore> Open(const std::filesystem::path& path);
+  // kCreate: the file and its folder are made when missing (probe add, import, sweep);
+  // kExisting: a missing library is the error "no such probe library" (every reading command:
+  // a typo in --db must not leave an empty library and folders behind; issue 17).
+  enum class Access { kCreate, kExisting };
+  // Opens and migrates to the current schema. A file that is not a probecal database, or from
+  // a newer schema, is an error naming it.
+  static Result<ProbeStore> Open(const std::filesystem::path& path, Access access = Access::kCreate);
 
   ProbeStore(const ProbeStore&) = delete;
   ProbeStore& operator=(const ProbeStore&) = delete;

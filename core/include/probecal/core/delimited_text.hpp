@@ -16,6 +16,7 @@ struct Line {
   std::int64_t offset = 0;  // byte offset of the first character
 };
 
+// Lines ended by LF, CRLF or CR; a leading UTF-8 byte-order mark is skipped.
 std::vector<Line> SplitLines(std::string_view bytes);
 
 // Splits on `delimiter`; fields are trimmed of spaces and tabs (unless the delimiter is a tab, in

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "probecal/core/error.hpp"
+#include "probecal/core/file_io.hpp"
 
 namespace probecal::json_support {
 
@@ -136,6 +137,13 @@ class Reader {
   Result<json> ParseDocument(std::string_view bytes, std::string_view schema, int version,
                              std::string_view what) const {
     json doc;
+    if (bytes.size() > kMaxJsonDocumentBytes) {
+      return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                   std::to_string(bytes.size() >> 20) + " MiB: larger than the " +
+                                       std::to_string(kMaxJsonDocumentBytes >> 20) +
+                                       " MiB a probecal document may be",
+                                   source_, 0, -1});
+    }
     try {
       doc = json::parse(bytes);
     } catch (const json::parse_error& e) {
@@ -144,6 +152,9 @@ class Reader {
     } catch (const json::exception& e) {  // e.g. out_of_range 406: a number beyond a double
       return std::unexpected(
           Error{ErrorCode::kParse, std::string("invalid JSON: ") + e.what(), source_, 0, -1});
+    } catch (const std::bad_alloc&) {
+      return std::unexpected(
+          Error{ErrorCode::kInvalidArgument, "out of memory parsing the JSON", source_, 0, -1});
     }
     if (!doc.is_object() || OptionalString(doc, "schema") != schema) {
       return Fail("schema", "not a probecal " + std::string(what) +
