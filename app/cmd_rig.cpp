@@ -22,6 +22,9 @@
 namespace probecal::app {
 namespace {
 
+// The longest `sample`: an hour of frames (360 000 at 100 Hz) is more than any bench check.
+constexpr double kMaxSampleSeconds = 3600.0;
+
 using traverse::Rig;
 
 // Positions (and the flow angles from them) are null until the axes are homed: before the
@@ -136,6 +139,28 @@ int RunRig(const QStringList& arguments) {
   if (!parser.isSet(QStringLiteral("config")))
     return FailUsage("rig", QStringLiteral("--config is required"));
   if (actions.isEmpty()) return FailUsage("rig", QStringLiteral("no action given"));
+  // Every action and its numbers are checked before the rig is opened: a typo in the third
+  // action must not leave the stage moved by the first two.
+  for (int i = 0; i < actions.size(); ++i) {
+    const QString a = actions[i];
+    if (a == QStringLiteral("move") || a == QStringLiteral("flow")) {
+      for (int k = 1; k <= 2; ++k) {
+        auto v = Number(actions, i + k, qPrintable(a));
+        if (!v) return Fail("rig", v.error());
+      }
+      i += 2;
+    } else if (a == QStringLiteral("sample")) {
+      auto seconds = Number(actions, ++i, "sample");
+      if (!seconds) return Fail("rig", seconds.error());
+      if (!(*seconds > 0.0 && *seconds <= kMaxSampleSeconds)) {
+        return FailUsage("rig", QStringLiteral("sample SECONDS must lie in (0, %1]")
+                                    .arg(kMaxSampleSeconds));
+      }
+    } else if (a != QStringLiteral("status") && a != QStringLiteral("home") &&
+               a != QStringLiteral("stop")) {
+      return FailUsage("rig", QStringLiteral("unknown action '%1'").arg(a));
+    }
+  }
   auto config = traverse::ReadRigConfig(parser.value(QStringLiteral("config")).toStdString());
   if (!config) return Fail("rig", config.error());
 
@@ -201,8 +226,15 @@ int RunRig(const QStringList& arguments) {
     } else {
       return FailUsage("rig", QStringLiteral("unknown action '%1'").arg(a));
     }
-    if (!ok) return Fail("rig", ok.error(), kExitFailure);
-    if (json) std::printf("%s\n", out.dump().c_str());
+    // A target the rig refuses (soft limits, not homed) is bad input: exit 2; the rig failing is 1.
+    if (!ok) {
+      return Fail("rig", ok.error(),
+                  ok.error().code == ErrorCode::kInvalidArgument ? kExitBadInput : kExitFailure);
+    }
+    if (json) {
+      std::printf("%s\n", out.dump().c_str());
+      std::fflush(stdout);  // one line per action as it happens, also through a pipe
+    }
   }
   return kExitOk;
 }

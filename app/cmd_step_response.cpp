@@ -255,6 +255,18 @@ int RunStepResponse(const QStringList& arguments) {
       s.seed = parser.value(QStringLiteral("seed")).toULongLong(&ok);
       if (!ok) return FailUsage(kCommand, QStringLiteral("--seed must be a non-negative integer"));
     }
+    // A record this machine can hold and fit: at most 10 million samples (--rate 1e9 asked for
+    // 3 GB before, issue 17), and rates a pressure chain is sampled at.
+    if (!(s.rate_hz <= 1e7)) {
+      return FailUsage(kCommand, QStringLiteral("--rate must lie in (0, 1e7] Hz"));
+    }
+    if (!(s.duration_s <= 3600.0) || s.rate_hz * (s.duration_s + kPreTriggerS) > 1e7) {
+      return FailUsage(kCommand,
+                       QStringLiteral("--duration times --rate must stay within 10 million "
+                                      "samples (and --duration within 3600 s)"));
+    }
+    written = PathValue(parser, QStringLiteral("output"));
+    if (int rc = RefuseOutput(kCommand, written, {}); rc != 0) return rc;
     auto simulated =
         SimulateStepResponse(s.truth, s.rate_hz, s.duration_s, kPreTriggerS, s.noise_pa, s.seed);
     if (!simulated) return Fail(kCommand, simulated.error());
@@ -269,7 +281,6 @@ int RunStepResponse(const QStringList& arguments) {
     auto parsed = ParseStepResponseCsv(csv, "simulator");
     if (!parsed) return Fail(kCommand, parsed.error(), kExitFailure);
     record = std::move(*parsed);
-    written = parser.value(QStringLiteral("output")).toStdString();
     if (!written.empty()) {
       if (auto ok = WriteFileAtomically(written, csv); !ok) {
         return Fail(kCommand, ok.error(), kExitFailure);
@@ -279,7 +290,7 @@ int RunStepResponse(const QStringList& arguments) {
     if (!std::isfinite(options.nominal_step)) options.nominal_step = s.truth.step;
     sim = s;
   } else {
-    auto read = ReadStepResponseFile(files[0].toStdString(),
+    auto read = ReadStepResponseFile(PathBytes(files[0]),
                                      parser.value(QStringLiteral("column")).toStdString());
     if (!read) return Fail(kCommand, read.error());
     record = std::move(*read);

@@ -92,7 +92,7 @@ int RunSweep(const QStringList& arguments) {
     setup.sim_probe = parser.value(QStringLiteral("sim-probe")).toStdString();
   }
   auto points_for = [](const SweepSetup& s) {
-    return calibration::ExpandPlan(s.plan, s.rig.traverse.axes.kinematics);
+    return calibration::ExpandPlanForRig(s.plan, s.rig.traverse.axes);
   };
   if (!resume && parser.isSet(QStringLiteral("preview"))) {
     auto points = points_for(setup);
@@ -104,7 +104,13 @@ int RunSweep(const QStringList& arguments) {
     return kExitOk;
   }
 
-  auto store = OpenStore(parser, resume ? calibration::ProbeStore::Access::kExisting : calibration::ProbeStore::Access::kCreate);
+  // The plan is checked against the rig before a library is opened or created.
+  if (!resume) {
+    auto points = points_for(setup);
+    if (!points) return Fail("sweep", points.error());
+  }
+  auto store = OpenStore(parser, resume ? calibration::ProbeStore::Access::kExisting
+                                        : calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("sweep", store.error());
   calibration::SweepRecord record;
   if (resume) {

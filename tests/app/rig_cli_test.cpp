@@ -61,7 +61,7 @@ TEST_F(Cli, RigBenchActionsOnTheSimulatedRig) {
 
 TEST_F(Cli, RigRefusesToMoveBeforeHoming) {
   const CommandResult r = Probecal("rig --config '" + kLabRig + "' --simulated move 1 1");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);  // a refused target is bad input (issue 17)
   EXPECT_NE(r.err.find("not homed"), std::string::npos) << r.err;
 }
 

@@ -70,7 +70,7 @@ class Fixtures {
     if (uses("FLIGHT")) {
       Make("flight", "simulate-flight --scenario " +
                          Quote((kSource / "resources/flights/orbit-laminar.json").string()) +
-                         " --duration 60 --seed 3 -o flight");
+                         " --duration 100 --seed 3 -o flight");
     }
     std::string env = "PROBECAL=" + Quote(PROBECAL_EXE) + " DATA=" + Quote(PROBECAL_TEST_DATA_DIR) +
                       " SRC=" + Quote(kSource.string()) + " PCF=" + Quote(Pcf()) +

@@ -235,7 +235,7 @@ void SweepPanel::UpdatePreview() {
     preview_->setText(QString::fromStdString(ok.error().message));
     return;
   }
-  auto points = calibration::ExpandPlan(p, rig.traverse.axes.kinematics);
+  auto points = calibration::ExpandPlanForRig(p, rig.traverse.axes);
   if (!points) {
     preview_->setText(QString::fromStdString(points.error().message));
     return;

@@ -225,7 +225,8 @@ void RigSession::Jog(StageAxis axis, double delta_deg) {
     if (!st) return std::unexpected(st.error());
     traverse::StageAngles target{st->pitch.position_deg, st->yaw.position_deg};
     (axis == StageAxis::kPitch ? target.pitch_deg : target.yaw_deg) += delta_deg;
-    return rig_->traverse->MoveToStage(target, stop);
+    // A jog may retreat from a switch towards the soft limits in steps (Axis::Reach).
+    return rig_->traverse->MoveToStage(target, stop, traverse::Axis::Reach::kRetreat);
   });
 }
 

@@ -36,7 +36,7 @@ Result<std::int64_t> RigSession::StartSweep(SweepRequest request) {
     setup.sim_probe = options_.sim_probe;
     setup.sim_q_pa = options_.sim_q_pa;
   }
-  auto points = ExpandPlan(setup.plan, setup.rig.traverse.axes.kinematics);
+  auto points = ExpandPlanForRig(setup.plan, setup.rig.traverse.axes);
   if (!points) return std::unexpected(points.error());
   if (!request.resume_id) {
     auto created =

@@ -1,6 +1,7 @@
 // Sweep plan expansion into the visiting order, and the preview (points, travel, duration).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "probecal/calibration/sweep_plan.hpp"
 #include "probecal/core/flow_angles.hpp"
@@ -125,6 +126,32 @@ SweepPreview Preview(const SweepPlan& plan, const std::vector<PlannedPoint>& poi
   const double tunnel = plan.tunnel.window * plan.tunnel.reading_s;
   p.estimated_s = moving + p.points * (settle + dwell) + zeros + tunnel;
   return p;
+}
+
+}  // namespace probecal::calibration
+
+namespace probecal::calibration {
+
+Result<std::vector<PlannedPoint>> ExpandPlanForRig(const SweepPlan& plan,
+                                                   const traverse::TraverseConfig& traverse) {
+  auto points = ExpandPlan(plan, traverse.kinematics);
+  if (!points) return points;
+  const char* kinds[] = {"grid", "reference", "validation"};
+  for (const PlannedPoint& p : *points) {
+    for (const traverse::AxisConfig* axis : {&traverse.pitch, &traverse.yaw}) {
+      const double v = axis == &traverse.pitch ? p.pitch_deg : p.yaw_deg;
+      if (v < axis->min_deg || v > axis->max_deg) {
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "plan point %d (%s, pitch %.3f, yaw %.3f deg) lies outside the %s soft "
+                      "limits [%.2f, %.2f] deg of the rig",
+                      p.index + 1, kinds[static_cast<int>(p.kind) % 3], p.pitch_deg, p.yaw_deg,
+                      axis->name.c_str(), axis->min_deg, axis->max_deg);
+        return MakeError(ErrorCode::kInvalidArgument, text);
+      }
+    }
+  }
+  return points;
 }
 
 }  // namespace probecal::calibration

@@ -65,7 +65,29 @@ Result<AlignedFlight> AlignFlight(const FlightConfig& config, const FlightStream
   // 2. Probe pressures: anti-aliased onto a uniform grid of the DAQ clock at twice the output
   // rate (kept for later time shifts), then the probe airspeed for the correlation.
   const ProbeDaqSeries& daq = s.probe;
-  if (daq.size() < 16) return MakeError(ErrorCode::kInvalidArgument, "probe_daq: too few samples");
+  const std::string daq_file = config.probe_daq.file.string();
+  if (daq.size() < 16) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "probe_daq: " + std::to_string(daq.size()) +
+                                     " samples are too few to align (16 at least)",
+                                 daq_file, 0, -1});
+  }
+  // Five flat channels (all zero, a disconnected scanner) carry no signal to tie a clock to;
+  // say so rather than "the records do not overlap" (issue 17).
+  const auto varies = [](const std::vector<double>& v) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double x : v) {
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    return hi > lo;
+  };
+  if (!varies(daq.centre) && !varies(daq.right) && !varies(daq.left) && !varies(daq.down) &&
+      !varies(daq.up)) {
+    return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                 "probe_daq: the five hole pressures are flat (constant or missing "
+                                 "over the whole file): no signal to align or to fly on",
+                                 daq_file, 0, -1});
+  }
   auto interval = signal::MedianSampleInterval(daq.time_s);
   if (!interval) return std::unexpected(interval.error());
   signal::DecimationOptions dec;

@@ -12,6 +12,20 @@ std::string_view TrimBlanks(std::string_view v) {
   return v;
 }
 
+// "# probecal.probe-daq v1" -> "probe DAQ"-like words for the message: the name between the dot
+// and the version.
+std::string KindOf(std::string_view magic) {
+  const auto dot = magic.find('.');
+  const auto space = magic.rfind(' ');
+  if (dot == std::string_view::npos || space == std::string_view::npos || space < dot) {
+    return std::string(magic);
+  }
+  std::string kind(magic.substr(dot + 1, space - dot - 1));
+  for (char& c : kind) c = c == '-' ? ' ' : c;
+  if (kind == "probe daq") kind = "probe DAQ";
+  return kind;
+}
+
 }  // namespace
 
 Result<Preamble> ReadPreamble(LineScanner& scanner, std::string_view magic) {
@@ -23,9 +37,10 @@ Result<Preamble> ReadPreamble(LineScanner& scanner, std::string_view magic) {
   }
   if (line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);  // UTF-8 byte order mark
   if (TrimBlanks(line) != magic) {
+    // Not echoed: a foreign file's first line may be anything (a password file's, say).
     return LineError(scanner.number, offset,
-                     "first line must be '" + std::string(magic) + "', found '" +
-                         FieldText(line.data(), line.data() + line.size()) + "'");
+                     "not a " + std::string(KindOf(magic)) + " file (first line is not '" +
+                         std::string(magic) + "')");
   }
   while (scanner.Next(line, offset)) {
     const std::string_view t = TrimBlanks(line);

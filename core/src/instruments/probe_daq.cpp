@@ -196,7 +196,21 @@ Result<ProbeDaqFile> ReadProbeDaqFile(std::string_view bytes, const ProbeDaqRead
       }
       HoleColumn(s, h)->push_back(v);
     }
-    if (with_reference) s.reference_pa.push_back(row[kReference]);
+    if (with_reference) {
+      // An absolute pressure at or below vacuum is a broken channel or a gauge reading in the
+      // absolute column, never air (it gave 322 m/s with no word before, issue 17).
+      if (!(row[kReference] > 0.0) && !std::isnan(row[kReference])) {
+        return csv::LineError(scanner.number, offset,
+                              "p_ref_abs_pa: an absolute pressure must be > 0 Pa, not " +
+                                  csv::FieldText(line.data(), line.data() + line.size()));
+      }
+      s.reference_pa.push_back(row[kReference]);
+    }
+  }
+  if (s.time_s.size() < 2) {
+    return csv::LineError(hl, ho,
+                          s.time_s.empty() ? "no samples after the column header"
+                                           : "one sample after the column header: nothing to align");
   }
   return file;
 }

@@ -89,29 +89,38 @@ TEST(PitchYawTraverse, SoftLimitsAndBacklash) {
 }
 
 // Issue #8 (found jogging the simulated rig from the Rig panel): the reference switches lie
-// beyond the soft limits, so right after homing a jog of one axis must move it towards the
-// range in steps of any size, and must leave the other axis standing at its switch.
-TEST(PitchYawTraverse, FromBeyondTheSoftLimitsMovesOnlyTowardsThem) {
+// beyond the soft limits, so right after homing a jog (Reach::kRetreat) of one axis must move it
+// towards the range in steps of any size, and must leave the other axis standing at its switch.
+// Issue 17: a target (move, flow, sweep point) must lie inside the limits also from there.
+TEST(PitchYawTraverse, FromBeyondTheSoftLimitsOnlyJogsRetreatAndTargetsLieInside) {
+  using Reach = probecal::traverse::Axis::Reach;
   Rig rig;  // pitch home -25, limits [-20, 20]; yaw home -35, limits [-30, 30]
   ASSERT_TRUE(rig.traverse->Connect());
   ASSERT_TRUE(rig.traverse->Home());
   const int before = rig.fake->moves;
-  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -35.0}));  // one degree up; yaw stays
+  // A target outside the window is refused from the switch too, and nothing moves.
+  auto outside = rig.traverse->MoveToStage({-24.0, -35.0});
+  ASSERT_FALSE(outside);
+  EXPECT_EQ(outside.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(outside.error().message.find("must end inside them"), std::string::npos)
+      << outside.error().message;
+  EXPECT_EQ(rig.fake->moves, before);
+  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -35.0}, {}, Reach::kRetreat));  // a jog up
   EXPECT_EQ(rig.fake->moves - before, 1);
   auto st = rig.traverse->QueryStatus();
   EXPECT_NEAR(st->pitch.position_deg, -24.0, 0.018 + 1e-9);
   EXPECT_DOUBLE_EQ(st->yaw.position_deg, -35.0);
-  auto away = rig.traverse->MoveToStage({-24.5, -35.0});  // back towards the switch
+  auto away = rig.traverse->MoveToStage({-24.5, -35.0}, {}, Reach::kRetreat);  // back down
   ASSERT_FALSE(away);
   EXPECT_EQ(away.error().code, ErrorCode::kInvalidArgument);
-  EXPECT_NE(away.error().message.find("only moves towards"), std::string::npos)
+  EXPECT_NE(away.error().message.find("a jog may step towards them"), std::string::npos)
       << away.error().message;
   EXPECT_FALSE(rig.traverse->halted());
-  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -31.0}));  // yaw towards its range
-  ASSERT_TRUE(rig.traverse->MoveToStage({0.0, 0.0}));      // into the range
-  auto out = rig.traverse->MoveToStage({-21.0, 0.0});      // from inside, no way out
+  ASSERT_TRUE(rig.traverse->MoveToStage({-24.0, -31.0}, {}, Reach::kRetreat));  // yaw up
+  ASSERT_TRUE(rig.traverse->MoveToStage({0.0, 0.0}));  // a target inside the range
+  auto out = rig.traverse->MoveToStage({-21.0, 0.0}, {}, Reach::kRetreat);  // inside: no way out
   ASSERT_FALSE(out);
-  EXPECT_EQ(out.error().message.find("only moves towards"), std::string::npos);
+  EXPECT_EQ(out.error().message.find("a jog may"), std::string::npos);
   EXPECT_NE(out.error().message.find("soft limits"), std::string::npos);
   EXPECT_FALSE(rig.traverse->MoveToStage({std::nan(""), 0.0}));
   EXPECT_FALSE(rig.traverse->MoveToStage({0.0, INFINITY}));

@@ -40,7 +40,7 @@ TEST(RigConfig, MistakesNameTheField) {
   const auto good = nlohmann::json::parse(ReadFileBytes(kExample).value());
   auto j = good;
   j["traverse"]["axes"]["pitch"]["steps_per_degree"] = -1;
-  ExpectError(j, "traverse.axes.pitch: axis pitch: steps_per_degree must be > 0");
+  ExpectError(j, "traverse.axes.pitch: axis pitch: steps_per_degree must lie in (0, 1e6]");
   j = good;
   j["traverse"]["axes"]["pitch"]["speed"] = 5;  // a typo must not pass silently
   ExpectError(j, "traverse.axes.pitch.speed: unknown member");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace probecal::traverse {
 namespace {
@@ -18,20 +19,32 @@ Status AxisConfig::Validate() const {
   auto bad = [&](const std::string& what) {
     return MakeError(ErrorCode::kInvalidArgument, "axis " + name + ": " + what);
   };
+  // Bounds of any pitch/yaw stage, so that every step count stays far inside 64 bits
+  // (max_deg 1e308 overflowed the step arithmetic before, issue 17).
   if (motor < 1 || motor > 4) return bad("motor must be 1..4");
-  if (!(steps_per_degree > 0.0 && std::isfinite(steps_per_degree))) {
-    return bad("steps_per_degree must be > 0");
+  if (!(steps_per_degree > 0.0 && steps_per_degree <= 1e6)) {
+    return bad("steps_per_degree must lie in (0, 1e6]");
+  }
+  for (const auto& [v, what] : {std::pair{min_deg, "min_deg"}, std::pair{max_deg, "max_deg"},
+                                std::pair{home_deg, "home_deg"}}) {
+    if (!(std::abs(v) <= 360.0)) return bad(std::string(what) + " must lie in [-360, 360] deg");
   }
   if (!(min_deg < max_deg)) return bad("soft limits need min_deg < max_deg");
-  if (!std::isfinite(home_deg)) return bad("home_deg must be finite");
-  if (!(speed_deg_s > 0.0) || !(accel_deg_s2 > 0.0))
-    return bad("speed and acceleration must be > 0");
-  if (!(backlash_deg >= 0.0)) return bad("backlash_deg must be >= 0");
-  if (!(timeout_factor >= 1.0) || !(timeout_margin_s >= 0.0)) {
+  if (!(speed_deg_s >= 1e-3 && speed_deg_s <= 360.0)) {
+    return bad("speed_deg_s must lie in [0.001, 360]");
+  }
+  if (!(accel_deg_s2 >= 1e-3 && accel_deg_s2 <= 1e5)) {
+    return bad("accel_deg_s2 must lie in [0.001, 1e5]");
+  }
+  if (!(backlash_deg >= 0.0 && backlash_deg <= 10.0)) return bad("backlash_deg must lie in [0, 10]");
+  if (!(timeout_factor >= 1.0 && timeout_factor <= 100.0) ||
+      !(timeout_margin_s >= 0.0 && timeout_margin_s <= 3600.0)) {
     return bad("timeout_factor must be >= 1 and timeout_margin_s >= 0");
   }
   if (!(poll_interval_s > 0.0 && poll_interval_s <= 1.0)) return bad("poll_interval_s in (0, 1]");
-  if (!(home_travel_deg > 0.0)) return bad("home_travel_deg must be > 0");
+  if (!(home_travel_deg > 0.0 && home_travel_deg <= 720.0)) {
+    return bad("home_travel_deg must lie in (0, 720]");
+  }
   return {};
 }
 
@@ -88,7 +101,7 @@ Status Axis::Home(std::stop_token stop) {
   return {};
 }
 
-Status Axis::MoveTo(double deg, std::stop_token stop) {
+Status Axis::MoveTo(double deg, std::stop_token stop, Reach reach) {
   if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   if (!homed()) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
@@ -100,7 +113,7 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
   // Where the axis stands already nothing moves, even beyond the soft limits (the axis a jog
   // leaves alone, still at its reference switch).
   if (StepsFor(deg) == st->position_steps) return {};
-  if (auto ok = CheckTarget(deg, st->position_steps); !ok) return ok;
+  if (auto ok = CheckTarget(deg, st->position_steps, reach); !ok) return ok;
   const std::int64_t target = StepsFor(deg);
   const std::int64_t backlash = std::llround(config_.backlash_deg * config_.steps_per_degree);
   // Approach from below: a target below the current position is first overshot downwards.
@@ -114,7 +127,7 @@ Status Axis::MoveTo(double deg, std::stop_token stop) {
   return MoveToSteps(target, stop);
 }
 
-Status Axis::CheckTarget(double deg, std::int64_t from_steps) const {
+Status Axis::CheckTarget(double deg, std::int64_t from_steps, Reach reach) const {
   if (!std::isfinite(deg)) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
                                  "axis " + config_.name + ": the target is not a number",
@@ -122,17 +135,23 @@ Status Axis::CheckTarget(double deg, std::int64_t from_steps) const {
   }
   if (StepsFor(deg) == from_steps) return {};
   const double from = DegreesFor(from_steps);
+  // Every target lies inside the soft limits, also from outside them (after homing the stage
+  // stands on a switch beyond them): a move from there must end inside the window, never at
+  // another point outside it (issue 17).
   const bool inside = deg >= config_.min_deg && deg <= config_.max_deg;
-  // Beyond the limits (after homing at a switch outside them) only moves towards them.
-  const bool towards = (from < config_.min_deg && deg > from && deg < config_.min_deg) ||
-                       (from > config_.max_deg && deg < from && deg > config_.max_deg);
-  if (inside || towards) return {};
+  const bool retreat = reach == Reach::kRetreat &&
+                       ((from < config_.min_deg && deg > from && deg < config_.min_deg) ||
+                        (from > config_.max_deg && deg < from && deg > config_.max_deg));
+  if (inside || retreat) return {};
   const bool beyond = from < config_.min_deg || from > config_.max_deg;
   return std::unexpected(
       Error{ErrorCode::kInvalidArgument,
             "axis " + config_.name + ": " + Fixed(deg, 3) + " deg outside the soft limits [" +
                 Fixed(config_.min_deg, 2) + ", " + Fixed(config_.max_deg, 2) + "]" +
-                (beyond ? "; from " + Fixed(from, 3) + " deg only moves towards them" : ""),
+                (beyond ? "; from " + Fixed(from, 3) +
+                                " deg (outside them) a move must end inside them (a jog may "
+                                "step towards them)"
+                          : ""),
             std::string(controller_->port()), 0, -1});
 }
 

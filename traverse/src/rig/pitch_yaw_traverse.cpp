@@ -78,7 +78,8 @@ Status PitchYawTraverse::Home(std::stop_token stop) {
   return {};
 }
 
-Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token stop) {
+Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token stop,
+                                     Axis::Reach reach) {
   if (auto ok = RefuseIfEmergencyStopped(); !ok) return ok;
   if (auto ok = RefuseIfHalted(); !ok) return ok;
   if (!pitch_.homed() || !yaw_.homed()) {
@@ -90,10 +91,12 @@ Status PitchYawTraverse::MoveToStage(const StageAngles& stage, std::stop_token s
   // of range must not leave pitch moved); this also tells the observer where both axes stand.
   auto now = QueryStatus();
   if (!now) return Guard(std::unexpected(now.error()));
-  if (auto ok = pitch_.CheckTarget(stage.pitch_deg, now->pitch.position_steps); !ok) return ok;
-  if (auto ok = yaw_.CheckTarget(stage.yaw_deg, now->yaw.position_steps); !ok) return ok;
-  if (auto ok = pitch_.MoveTo(stage.pitch_deg, stop); !ok) return Guard(ok);
-  return Guard(yaw_.MoveTo(stage.yaw_deg, stop));
+  if (auto ok = pitch_.CheckTarget(stage.pitch_deg, now->pitch.position_steps, reach); !ok) {
+    return ok;
+  }
+  if (auto ok = yaw_.CheckTarget(stage.yaw_deg, now->yaw.position_steps, reach); !ok) return ok;
+  if (auto ok = pitch_.MoveTo(stage.pitch_deg, stop, reach); !ok) return Guard(ok);
+  return Guard(yaw_.MoveTo(stage.yaw_deg, stop, reach));
 }
 
 Status PitchYawTraverse::MoveToFlow(double alpha_deg, double beta_deg, std::stop_token stop) {

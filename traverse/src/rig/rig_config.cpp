@@ -2,6 +2,9 @@
 
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/json_reader.hpp"
+#include "probecal/traverse/dsa3217_codec.hpp"
+#include "probecal/traverse/streamer_codec.hpp"
+#include "probecal/traverse/transport.hpp"
 
 namespace probecal::traverse {
 namespace {
@@ -98,7 +101,8 @@ Result<ChannelConversion> Conversion(const Reader& rd, const json& j, const std:
   return c;
 }
 
-Result<ChannelMap> Channels(const Reader& rd, const json& j, const std::string& path) {
+Result<ChannelMap> Channels(const Reader& rd, const json& j, const std::string& path,
+                            int channel_count) {
   ChannelMap map;
   if (!j.is_object()) return rd.Fail(path, "expected an object of role: channel");
   for (const auto& [key, value] : j.items()) {
@@ -106,12 +110,22 @@ Result<ChannelMap> Channels(const Reader& rd, const json& j, const std::string& 
     if (!role) return rd.Fail(path + "." + key, role.error().message);
     const int r = static_cast<int>(*role);
     const std::string rp = path + "." + key;
+    // Checked against the scanner at load, not at the first sample (issue 17).
+    auto in_range = [&](std::int64_t ch) -> Status {
+      if (ch < 0 || ch >= channel_count) {
+        return rd.Fail(rp, "channel " + std::to_string(ch) + " outside 0.." +
+                               std::to_string(channel_count - 1) + " of this scanner");
+      }
+      return {};
+    };
     if (value.is_number_integer()) {
+      if (auto ok = in_range(value.get<std::int64_t>()); !ok) return std::unexpected(ok.error());
       map.channel[r] = value.get<int>();
       continue;
     }
     auto ch = rd.Integer(value, rp, "channel");
     if (!ch) return std::unexpected(ch.error());
+    if (auto ok = in_range(*ch); !ok) return std::unexpected(ok.error());
     map.channel[r] = *ch;
     if (value.contains("conversion")) {
       auto c = Conversion(rd, value["conversion"], rp + ".conversion");
@@ -132,6 +146,7 @@ Result<TraverseSection> Traverse(const Reader& rd, const json& j) {
     return rd.Fail("traverse.controller", "expected vxm or grbl");
   auto port = rd.String(j, "traverse", "port");
   if (!port) return std::unexpected(port.error());
+  if (auto ok = CheckPortName(*port); !ok) return rd.Fail("traverse.port", ok.error().message);
   t.port = *port;
   if (t.controller == ControllerKind::kGrbl) t.serial.baud = 115200;
   if (auto ok = Serial(rd, j, "traverse", t.serial); !ok) return std::unexpected(ok.error());
@@ -181,6 +196,7 @@ Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
     return rd.Fail("scanner.driver", "expected dsa3217 or streamer");
   auto port = rd.String(j, "scanner", "port");
   if (!port) return std::unexpected(port.error());
+  if (auto ok = CheckPortName(*port); !ok) return rd.Fail("scanner.port", ok.error().message);
   s.port = *port;
   s.serial.baud = 115200;
   if (auto ok = Serial(rd, j, "scanner", s.serial); !ok) return std::unexpected(ok.error());
@@ -199,7 +215,9 @@ Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
   if (!(s.rate_hz > 0.0)) return rd.Fail("scanner.rate_hz", "must be > 0");
   auto ch = rd.Member(j, "scanner", "channels");
   if (!ch) return std::unexpected(ch.error());
-  auto map = Channels(rd, **ch, "scanner.channels");
+  auto map = Channels(rd, **ch, "scanner.channels",
+                      s.driver == ScannerKind::kSerialStreamer ? streamer::kMaxChannels
+                                                               : dsa3217::kChannels);
   if (!map) return std::unexpected(map.error());
   s.channels = *map;
   return s;

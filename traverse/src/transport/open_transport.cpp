@@ -72,6 +72,19 @@ Status SerialSettings::Validate() const {
   return {};
 }
 
+Status CheckPortName(std::string_view port) {
+  const std::string name(port);
+  const auto colon = port.find(':');
+  if (colon == std::string_view::npos) return Malformed(name, "no transport scheme");
+  const std::string_view scheme = port.substr(0, colon);
+  const std::string_view rest = port.substr(colon + 1);
+  if (scheme != "serial" && scheme != "tty" && scheme != "tcp") {
+    return Malformed(name, "unknown transport scheme '" + std::string(scheme) + "'");
+  }
+  if (rest.empty()) return Malformed(name, "nothing after '" + std::string(scheme) + ":'");
+  return {};
+}
+
 Result<std::unique_ptr<Transport>> OpenTransport(std::string_view port,
                                                  const SerialSettings& settings) {
   return OpenTransport(port, settings, TransportOptions{});

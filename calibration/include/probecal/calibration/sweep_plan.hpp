@@ -14,6 +14,7 @@
 
 #include "probecal/calibration/sweep_point.hpp"
 #include "probecal/core/error.hpp"
+#include "probecal/traverse/pitch_yaw_traverse.hpp"
 #include "probecal/traverse/traverse_kinematics.hpp"
 
 namespace probecal::calibration {
@@ -106,6 +107,12 @@ std::string WriteSweepPlan(const SweepPlan& plan);
 // The visiting order. Cone/roll points are converted to stage angles with `kinematics`.
 Result<std::vector<PlannedPoint>> ExpandPlan(const SweepPlan& plan,
                                              const traverse::TraverseKinematics& kinematics);
+
+// ExpandPlan, then every point checked against the rig's soft limits before anything moves:
+// a point the stage cannot reach is an error naming it (issue 17: a -90..90 plan on a +-16 deg
+// rig measured one point, then failed with a --resume that could never succeed).
+Result<std::vector<PlannedPoint>> ExpandPlanForRig(const SweepPlan& plan,
+                                                   const traverse::TraverseConfig& traverse);
 
 struct AxisMotion {
   double speed_deg_s = 6.0;

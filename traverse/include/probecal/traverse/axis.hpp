@@ -72,13 +72,17 @@ class Axis {
   Status Configure();
   // Reference run; afterwards the axis reads home_deg at the switch.
   Status Home(std::stop_token stop = {});
-  // Moves to a stage angle within the soft limits, approaching from the configured side. From
-  // beyond them (homed at a switch outside) it may also move towards them; where the axis stands
-  // already, nothing moves and nothing is refused.
-  Status MoveTo(double deg, std::stop_token stop = {});
+  // Moves to a stage angle within the soft limits, approaching from the configured side; where
+  // the axis stands already, nothing moves and nothing is refused. Every target (moves, flow
+  // angles, sweep points) must lie inside the limits, also from beyond them (after homing the
+  // stage stands on a switch outside). Only a jog (Reach::kRetreat) may step from beyond the
+  // limits towards them and stop short of them: the documented retreat from a switch.
+  enum class Reach { kInside, kRetreat };
+  Status MoveTo(double deg, std::stop_token stop = {}, Reach reach = Reach::kInside);
   // Whether MoveTo(deg) from `from_steps` would be allowed by the soft limits (the same rule),
   // without moving: the traverse checks both axes before either moves.
-  [[nodiscard]] Status CheckTarget(double deg, std::int64_t from_steps) const;
+  [[nodiscard]] Status CheckTarget(double deg, std::int64_t from_steps,
+                                   Reach reach = Reach::kInside) const;
   Result<AxisStatus> QueryStatus();
   // Homed, and no emergency stop pressed since.
   [[nodiscard]] bool homed() const {

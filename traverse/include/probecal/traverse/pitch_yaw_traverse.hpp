@@ -53,7 +53,10 @@ class PitchYawTraverse {
   Status Connect();
   // Reference run of both axes (pitch, then yaw); clears a halt.
   Status Home(std::stop_token stop = {});
-  Status MoveToStage(const StageAngles& stage, std::stop_token stop = {});
+  // Both targets are checked before either axis moves; `reach` as Axis::MoveTo (jogs pass
+  // kRetreat).
+  Status MoveToStage(const StageAngles& stage, std::stop_token stop = {},
+                     Axis::Reach reach = Axis::Reach::kInside);
   // Moves so that the probe sees (alpha, beta), in degrees.
   Status MoveToFlow(double alpha_deg, double beta_deg, std::stop_token stop = {});
   // Decelerating stop of both axes (for a traverse left moving; moves in progress on this object

@@ -49,6 +49,10 @@ struct SerialSettings {
 };
 
 // Opens the backend named by `port` (see above). `settings` apply to serial: and tty:.
+// Checks a port name's form ("serial:<device>", "tty:<device>" or "tcp:<host>:<port>") without
+// opening anything: configurations are checked when they are read, not at connect.
+Status CheckPortName(std::string_view port);
+
 Result<std::unique_ptr<Transport>> OpenTransport(std::string_view port,
                                                  const SerialSettings& settings = {});
 
