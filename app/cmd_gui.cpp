@@ -8,12 +8,14 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "gui_tour.hpp"
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/rig_panel.hpp"
+#include "probecal/ui/termination_signals.hpp"
 
 namespace probecal::app {
 
@@ -30,6 +32,18 @@ bool HaveDisplay() {
 }  // namespace
 
 int RunGui(int argc, char** argv) {
+  // Help needs no display (and must not open the window).
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs("usage: probecal [gui] [--db LIBRARY.db] [--rig RIG.json]\n"
+                 "The probecal workstation (Qt GUI): Rig, Sweep, Fit, Probe library and Flight\n"
+                 "panels. Needs a display (or QT_QPA_PLATFORM=offscreen). SIGTERM, SIGINT and\n"
+                 "SIGHUP close it like the close button (docs/workstation.md).\n",
+                 stdout);
+      return kExitOk;
+    }
+  }
   if (!HaveDisplay()) {
     std::fputs(
         "probecal: no display for the workstation (DISPLAY/WAYLAND_DISPLAY unset); run a command "
@@ -75,6 +89,9 @@ int RunGui(int argc, char** argv) {
   if (!rig.isEmpty()) {
     window.rigPanel()->setConfigPath(QFileInfo(rig).absoluteFilePath());  // unticks Simulated
   }
+  // SIGTERM/SIGINT/SIGHUP close the window like its close button: motion stopped, devices
+  // closed, settings saved, exit 0.
+  ui::TerminationSignals termination(&window);
   window.show();
   return QApplication::exec();
 }

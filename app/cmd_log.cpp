@@ -41,9 +41,13 @@ int RunInfo(QStringList arguments) {
   int code = 0;
   if (!ParseOrExplain(parser, arguments, code)) return code;
   if (file.isEmpty()) return FailUsage("log info", QStringLiteral("give the log FILE"));
-  const std::string path = file.toStdString();
+  const std::string path = PathBytes(file);
   auto log = flight::ReadFlightLogFile(path);
   if (!log) return Fail("log info", log.error());
+  if (auto ok = logs::CheckLogUsable(*log); !ok) return Fail("log info", ok.error().At(path));
+  for (const std::string& w : logs::DamageWarnings(log->diagnostics)) {
+    std::fprintf(stderr, "probecal log info: warning: %s: %s\n", path.c_str(), w.c_str());
+  }
   const logs::LogSummary summary = logs::SummariseLog(*log);
   if (parser.isSet(QStringLiteral("json"))) {
     nlohmann::json j = logs::SummaryToJson(summary);
@@ -85,6 +89,10 @@ int RunExport(QStringList arguments) {
   }
   auto log = flight::ReadFlightLogFile(path);
   if (!log) return Fail("log export", log.error());
+  if (auto ok = logs::CheckLogUsable(*log); !ok) return Fail("log export", ok.error().At(path));
+  for (const std::string& w : logs::DamageWarnings(log->diagnostics)) {
+    std::fprintf(stderr, "probecal log export: warning: %s: %s\n", path.c_str(), w.c_str());
+  }
   auto csv = logs::ExportMergedCsv(*log, names);
   if (!csv) return Fail("log export", csv.error().At(path));
   if (auto ok = WriteFileAtomically(out, *csv); !ok)

@@ -43,7 +43,11 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   probecal::app::KeepRawArguments(argc, argv);
-  if (argc == 1 || std::string_view(argv[1]) == "gui") return probecal::app::RunGui(argc, argv);
+  // No command opens the window, also when the first argument is one of its options
+  // (`probecal --db LIB.db`).
+  const std::string_view first = argc > 1 ? std::string_view(argv[1]) : std::string_view();
+  const bool window_option = first.starts_with("--db") || first.starts_with("--rig");
+  if (argc == 1 || first == "gui" || window_option) return probecal::app::RunGui(argc, argv);
   if (std::string_view(argv[1]) == "report") return probecal::app::RunReport(argc, argv);
   // A headless command killed by SIGTERM/SIGINT/SIGHUP leaves no temporary behind.
   probecal::RemoveTemporariesOnSignals();

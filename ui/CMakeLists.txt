@@ -20,6 +20,7 @@ add_library(probecal_ui
   src/report_writer.cpp
   src/calibration_report.cpp
   src/main_window.cpp
+  src/termination_signals.cpp
   include/probecal/ui/plot_view.hpp
   include/probecal/ui/live_trace_plot.hpp
   include/probecal/ui/rig_controller.hpp
@@ -31,6 +32,7 @@ add_library(probecal_ui
   include/probecal/ui/flight_panel.hpp
   include/probecal/ui/flight_plots.hpp
   include/probecal/ui/main_window.hpp
+  include/probecal/ui/termination_signals.hpp
 )
 add_library(probecal::ui ALIAS probecal_ui)
 set_target_properties(probecal_ui PROPERTIES AUTOMOC ON)

@@ -17,7 +17,11 @@
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTemporaryDir>
+#include <QSettings>
 #include <QTest>
+
+#include <signal.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <optional>
@@ -28,6 +32,7 @@
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
+#include "probecal/ui/termination_signals.hpp"
 
 using namespace probecal;
 
@@ -260,6 +265,57 @@ class RigPanelTest : public QObject {
     QVERIFY(jobs.wait(60000));
     QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
     QTRY_VERIFY_WITH_TIMEOUT(flow->text().contains(QStringLiteral("alpha")), 5000);
+  }
+
+  // Issue 17 acceptance 4: SIGTERM to the process running the window, mid-jog on the simulated
+  // rig, closes it as the close button does: the jog stopped before the devices close, the
+  // settings written, and the process lives on to exit normally (no death by the signal).
+  void SigtermMidJogClosesLikeTheCloseButton() {
+    QSettings().clear();
+    ui::MainWindow w(dir_.filePath(QStringLiteral("g.db")));
+    ui::TerminationSignals termination(&w);
+    QVERIFY(termination.installed());
+    w.show();
+    calibration::RigSessionOptions o;
+    o.simulated = true;
+    o.rig = traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
+                                                traverse::ScannerKind::kDsa3217);
+    QVERIFY(w.rig()->open(o));
+    QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
+    QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
+    Click(w.rigPanel(), "connect_rig");
+    QVERIFY(jobs.wait(30000));
+    Click(w.rigPanel(), "home_rig");
+    QVERIFY(jobs.wait(60000));
+    QVERIFY2(jobs.last().at(1).toBool(), qPrintable(jobs.last().at(2).toString()));
+    Find<QDoubleSpinBox>(&w, "jog_step")->setValue(20.0);
+    status.clear();
+    w.rig()->session()->SetSimulationPace(1.0);
+    Click(w.rigPanel(), "jog_pitch_plus");
+    const auto jogging = [&] {
+      for (const auto& s : status) {
+        const auto snap = s.at(0).value<calibration::RigSnapshot>();
+        if (snap.in_motion && snap.job == "jog") return true;
+      }
+      return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(jogging(), 20000);
+    bool closing_seen = false, moving_at_close = true;
+    connect(w.rig(), &ui::RigController::aboutToClose, this, [&] {
+      closing_seen = true;
+      moving_at_close = w.rig()->session()->simulator()->MotorsMoving();
+    });
+    QSignalSpy received(&termination, &ui::TerminationSignals::received);
+    QVERIFY(!QSettings().contains(QStringLiteral("window/geometry")));
+    QCOMPARE(::kill(::getpid(), SIGTERM), 0);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.isVisible(), 20000);
+    QCOMPARE(received.count(), 1);
+    QCOMPARE(received.first().at(0).toInt(), SIGTERM);
+    QVERIFY(closing_seen);
+    QVERIFY(!moving_at_close);  // motion stopped before the devices closed
+    QVERIFY(!w.rig()->isOpen());
+    QVERIFY(QSettings().contains(QStringLiteral("window/geometry")));  // saved by closeEvent
+    QCOMPARE(QSettings().value(QStringLiteral("rig/simulated")).toBool(), true);
   }
 
   void CtrlQClosesLikeTheCloseButton() {

@@ -61,7 +61,9 @@ Status RigController::open(calibration::RigSessionOptions options) {
 void RigController::close() {
   if (!session_) return;
   session_->Abort();  // a closing window must not leave the traverse moving
-  session_.reset();   // joins the device thread
+  session_->WaitIdle(std::chrono::seconds(10));  // the cancelled job stops the axes
+  Q_EMIT aboutToClose();
+  session_.reset();  // joins the device thread
   Q_EMIT closed();
 }
 

@@ -68,6 +68,17 @@ LogSummary SummariseLog(const FlightLog& log) {
       if (!std::isfinite(entry.first_time_s)) entry.first_time_s = t;
       entry.last_time_s = t;
     }
+    // A rate only where the message spans time: records written in a burst (header messages,
+    // 89 AHR2 rows within microseconds) have no rate, and a median far above the mean rate is a
+    // burst, not the logging rate (issue 17: "111111 Hz").
+    const double span = entry.last_time_s - entry.first_time_s;
+    const double mean_rate =
+        entry.rows >= 3 && span >= 1.0 ? static_cast<double>(entry.rows - 1) / span : kNaN;
+    if (!std::isfinite(mean_rate)) {
+      entry.median_rate_hz = kNaN;
+    } else if (entry.median_rate_hz > 10.0 * mean_rate) {
+      entry.median_rate_hz = mean_rate;
+    }
     for (const LogColumn& column : message.columns) {
       entry.columns.push_back({column.name, column.unit, column.is_text});
     }
@@ -143,6 +154,44 @@ nlohmann::json SummaryToJson(const LogSummary& summary) {
             {"dropout_ms", d.dropout_ms},
             {"unknown_records", d.unknown_records}}},
           {"messages", std::move(messages)}};
+}
+
+std::vector<std::string> DamageWarnings(const LogDiagnostics& d) {
+  std::vector<std::string> out;
+  if (d.truncated_tail > 0) {
+    out.push_back("truncated: the last " + std::to_string(d.truncated_tail) +
+                  " bytes are an incomplete record");
+  }
+  if (d.skipped_bytes > 0) {
+    out.push_back(std::to_string(d.skipped_bytes) + " bytes (" +
+                  Fixed(100.0 * static_cast<double>(d.skipped_bytes) /
+                            static_cast<double>(std::max<std::size_t>(d.bytes, 1)),
+                        1) +
+                  " %) skipped in " + std::to_string(d.resync_events) + " resyncs (damaged)");
+  }
+  if (d.unknown_records > 0) {
+    out.push_back(std::to_string(d.unknown_records) + " records of types without a definition");
+  }
+  return out;
+}
+
+Status CheckLogUsable(const FlightLog& log) {
+  std::size_t rows = 0;
+  for (const LogMessage& m : log.messages) rows += m.rows();
+  const LogDiagnostics& d = log.diagnostics;
+  if (rows == 0) {
+    return MakeError(ErrorCode::kParse, "no data messages in the " + log.format +
+                                            " log (only a header, or not a log)");
+  }
+  if (2 * d.skipped_bytes > d.bytes) {
+    return MakeError(ErrorCode::kParse,
+                     Fixed(100.0 * static_cast<double>(d.skipped_bytes) /
+                               static_cast<double>(std::max<std::size_t>(d.bytes, 1)),
+                           0) +
+                         " % of the bytes are not valid " + log.format +
+                         " records: too damaged to read");
+  }
+  return {};
 }
 
 }  // namespace probecal::logs

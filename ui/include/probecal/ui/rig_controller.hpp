@@ -46,6 +46,9 @@ class RigController : public QObject {
 
  Q_SIGNALS:
   void opened();
+  // After the running job was aborted and the device thread went idle (the motion stopped), just
+  // before the session and its devices go.
+  void aboutToClose();
   void closed();
   void statusChanged(const probecal::calibration::RigSnapshot& snapshot);
   void jobFinished(const QString& job, bool ok, const QString& message);

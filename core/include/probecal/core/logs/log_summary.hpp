@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "probecal/core/error.hpp"
 #include "probecal/core/logs/flight_log.hpp"
 
 namespace probecal::logs {
@@ -49,5 +50,13 @@ std::string FormatLogSummary(const LogSummary& summary);
 // "instance" (null when not instanced), "rows", "median_rate_hz", "first_time_s", "last_time_s"
 // (null when not finite), "columns": [{"name", "unit", "text"}]}]}
 nlohmann::json SummaryToJson(const LogSummary& summary);
+
+// One line per kind of damage the decoder recovered from (truncated tail, skipped bytes,
+// records without a definition): what `log info` and `log export` print (issue 17).
+std::vector<std::string> DamageWarnings(const LogDiagnostics& diagnostics);
+
+// A log with no data messages (a header-only ULog) or with more than half its bytes skipped is
+// not usable: an error, not a summary of nothing.
+Status CheckLogUsable(const FlightLog& log);
 
 }  // namespace probecal::logs
