@@ -22,6 +22,15 @@ int RefuseOutput(std::string_view command, const std::string& output,
   return 0;
 }
 
+void QuietHeadlessQtNotices() {
+  static QtMessageHandler previous = nullptr;
+  previous = qInstallMessageHandler(
+      [](QtMsgType type, const QMessageLogContext& context, const QString& message) {
+        if (message.startsWith(QLatin1String("QStandardPaths: XDG_RUNTIME_DIR not set"))) return;
+        if (previous != nullptr) previous(type, context, message);
+      });
+}
+
 void KeepRawArguments(int argc, char** argv) { raw_arguments.assign(argv, argv + argc); }
 
 std::string PathBytes(const QString& value) {

@@ -48,6 +48,11 @@ void KeepRawArguments(int argc, char** argv);
 std::string PathValue(const QCommandLineParser& parser, const QString& name);
 std::string PathBytes(const QString& value);
 
+// Drops Qt's "QStandardPaths: XDG_RUNTIME_DIR not set" notice (headless on CI there is none,
+// and nothing of probecal needs one); every other Qt message passes unchanged. Call before the
+// QApplication exists.
+void QuietHeadlessQtNotices();
+
 // A progress line on stderr ("\r[ 42%] stage  ETA 3 s") when stderr is a terminal or forced.
 ProgressCallback StderrProgress(bool force);
 

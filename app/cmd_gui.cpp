@@ -51,6 +51,7 @@ int RunGui(int argc, char** argv) {
         stderr);
     return kExitBadInput;
   }
+  QuietHeadlessQtNotices();
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("probecal"));
   QApplication::setOrganizationName(QStringLiteral("probecal"));

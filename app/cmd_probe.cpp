@@ -207,7 +207,7 @@ int RunCalibrations(const QStringList& arguments) {
   if (!parser.isSet(QStringLiteral("probe"))) {
     return FailUsage("calibrations", QStringLiteral("--probe NAME is required"));
   }
-  auto store = OpenStore(parser, calibration::ProbeStore::Access::kCreate);
+  auto store = OpenStore(parser);
   if (!store) return Fail("calibrations", store.error());
   auto probe = store->FindProbe(parser.value(QStringLiteral("probe")).toStdString());
   if (!probe) return Fail("calibrations", probe.error());
@@ -266,7 +266,7 @@ int RunImport(const QStringList& arguments) {
     if (!pcf) return Fail("import", pcf.error());
     pcfs.push_back(std::move(*pcf));
   }
-  auto store = OpenStore(parser);
+  auto store = OpenStore(parser, calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("import", store.error());
   const std::string name = parser.value(QStringLiteral("probe")).toStdString();
   auto probe = store->FindProbe(name);

@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include "cli_support.hpp"
+#include "flight_support.hpp"
+#include "probecal/core/flight/flight_config.hpp"
 #include "commands.hpp"
 #include "probecal/calibration/calibration_report.hpp"
 #include "probecal/calibration/flight_analysis.hpp"
@@ -75,6 +77,12 @@ int ReportCalibration(const QStringList& arguments) {
     version = parser.value(QStringLiteral("version")).toInt(&ok);
     if (!ok || *version < 1) return FailUsage("report", QStringLiteral("--version needs N >= 1"));
   }
+  const std::string db_path = parser.isSet(QStringLiteral("db"))
+                                  ? PathValue(parser, QStringLiteral("db"))
+                                  : calibration::ProbeStore::DefaultPath().string();
+  for (const QString& name : {QStringLiteral("output"), QStringLiteral("png")}) {
+    if (int rc = RefuseOutput("report", PathValue(parser, name), {db_path}); rc != 0) return rc;
+  }
   auto store = OpenStore(parser);
   if (!store) return Fail("report", store.error());
   auto data = calibration::LoadCalibrationReport(
@@ -107,6 +115,15 @@ int ReportFlight(const QStringList& arguments) {
       return FailUsage("report", QStringLiteral("--%1 is required").arg(o));
     }
   }
+  {
+    auto config = flight::ReadFlightConfig(PathValue(parser, QStringLiteral("config")));
+    if (!config) return Fail("report", config.error());
+    for (const QString& name : {QStringLiteral("output"), QStringLiteral("png")}) {
+      if (int rc = RefuseOutput("report", PathValue(parser, name), FlightInputs(*config)); rc) {
+        return rc;
+      }
+    }
+  }
   calibration::FlightAnalysisOptions options;
   options.correct = !parser.isSet(QStringLiteral("no-correct"));
   options.default_database =
@@ -128,6 +145,7 @@ int ReportFlight(const QStringList& arguments) {
 
 int RunReport(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QuietHeadlessQtNotices();
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("probecal"));
   QApplication::setApplicationVersion(QStringLiteral(PROBECAL_VERSION));

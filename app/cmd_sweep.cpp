@@ -141,7 +141,9 @@ int RunSweep(const QStringList& arguments) {
     record = *created;
   }
   const bool json = parser.isSet(QStringLiteral("json"));
-  std::fprintf(json ? stderr : stdout, "sweep %lld: %d points%s\n",
+  // With --events (or --json) stdout carries JSON only; the plain lines go to stderr.
+  FILE* text = json || parser.isSet(QStringLiteral("events")) ? stderr : stdout;
+  std::fprintf(text, "sweep %lld: %d points%s\n",
                static_cast<long long>(record.id), record.planned_points,
                resume ? " (resuming)" : "");
   std::fflush(json ? stderr : stdout);
@@ -240,10 +242,11 @@ int RunSweep(const QStringList& arguments) {
                             .dump()
                             .c_str());
   } else {
-    std::printf("sweep %lld %s: %d points measured, %d already stored, %.0f s on the rig clock\n",
-                static_cast<long long>(record.id), std::string(ToString(summary.status)).c_str(),
-                summary.committed, summary.skipped, summary.elapsed_s);
-    if (!summary.message.empty()) std::printf("  %s\n", summary.message.c_str());
+    std::fprintf(text,
+                 "sweep %lld %s: %d points measured, %d already stored, %.0f s on the rig clock\n",
+                 static_cast<long long>(record.id), std::string(ToString(summary.status)).c_str(),
+                 summary.committed, summary.skipped, summary.elapsed_s);
+    if (!summary.message.empty()) std::fprintf(text, "  %s\n", summary.message.c_str());
   }
   if (summary.status != calibration::SweepStatus::kComplete) {
     std::fprintf(stderr, "probecal sweep: %s; resume with: probecal sweep --resume %lld\n",
