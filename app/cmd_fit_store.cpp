@@ -15,6 +15,12 @@ namespace probecal::app {
 
 int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions& options,
                  const QStringList& arguments) {
+  // -o is checked before a version is stored: a refused output must not leave a new version.
+  const std::string out = PathValue(parser, QStringLiteral("output"));
+  const std::string db_path = parser.isSet(QStringLiteral("db"))
+                                  ? PathValue(parser, QStringLiteral("db"))
+                                  : calibration::ProbeStore::DefaultPath().string();
+  if (int rc = RefuseOutput("fit", out, {db_path}); rc != 0) return rc;
   auto store = OpenStore(parser);
   if (!store) return Fail("fit", store.error());
   std::vector<std::int64_t> ids;
@@ -56,7 +62,6 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
     auto stored = store->AddCalibration(probe->id, doc, sweep_ids);
     if (!stored) return Fail("fit", stored.error(), kExitFailure);
     version = stored->version;
-    const std::string out = parser.value(QStringLiteral("output")).toStdString();
     if (!out.empty()) {
       if (auto ok = WriteFileAtomically(out, calibration::WriteCalibrationJson(doc)); !ok) {
         return Fail("fit", ok.error(), kExitFailure);

@@ -130,12 +130,16 @@ int RunSimulateRig(const QStringList& arguments) {
     options.probe = *replay;
   }
 
+  if (int rc = RefuseOutput("simulate-rig", PathValue(parser, QStringLiteral("write-config")), {});
+      rc != 0) {
+    return rc;
+  }
   auto clock = std::make_shared<SteadyClock>();
   auto sim = traverse::SimulatedRig::Start(options, clock);
   if (!sim) return Fail("simulate-rig", sim.error(), kExitFailure);
   const traverse::RigConfig& config = (*sim)->config();
   if (parser.isSet(QStringLiteral("write-config"))) {
-    const std::string path = parser.value(QStringLiteral("write-config")).toStdString();
+    const std::string path = PathValue(parser, QStringLiteral("write-config"));
     if (auto ok = WriteFileAtomically(path, traverse::WriteRigConfig(config)); !ok) {
       return Fail("simulate-rig", ok.error(), kExitFailure);
     }

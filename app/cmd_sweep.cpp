@@ -146,6 +146,15 @@ int RunSweep(const QStringList& arguments) {
   std::fprintf(text, "sweep %lld: %d points%s\n",
                static_cast<long long>(record.id), record.planned_points,
                resume ? " (resuming)" : "");
+  if (parser.isSet(QStringLiteral("events"))) {  // the first event: which sweep this is
+    std::printf("%s\n", nlohmann::json{{"event", "sweep"},
+                                       {"sweep_id", record.id},
+                                       {"points", record.planned_points},
+                                       {"resuming", resume}}
+                            .dump()
+                            .c_str());
+    std::fflush(stdout);
+  }
   std::fflush(json ? stderr : stdout);
 
   // The rig: the simulator in virtual time, or the hardware on the steady clock.

@@ -127,10 +127,11 @@ TEST_F(Cli, SweepSurvivesSigkillAndResumesToTheSameCalibration) {
     Child c = Spawn(args, in_commit ? "PROBECAL_CRASH_IN_COMMIT=" + std::to_string(commit(rng))
                                     : std::string());
     ASSERT_GT(c.pid, 0);
-    const std::string line = ReadUntil(c.out, "sweep ");
+    // The first event names the sweep (stdout carries JSON only with --events, issue 17).
+    const std::string line = ReadUntil(c.out, "{\"event\":\"sweep\"");
     if (sweep_id.empty()) {
       ASSERT_FALSE(line.empty());
-      sweep_id = line.substr(6, line.find(':') - 6);
+      sweep_id = std::to_string(nlohmann::json::parse(line)["sweep_id"].get<long long>());
     }
     if (!in_commit) {
       // A random moment of the run: after a random number of its events (stages and points),

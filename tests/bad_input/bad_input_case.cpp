@@ -113,10 +113,11 @@ std::vector<Case> LoadCases(const std::filesystem::path& dir) {
 
 std::string MarkdownTable(const std::vector<Case>& cases) {
   std::ostringstream out;
-  out << "| case | input | exit | the message names |\n|---|---|---|---|\n";
+  out << "| case | input | exit | the output names |\n|---|---|---|---|\n";
   for (const Case& c : cases) {
     std::string words;
     for (const auto& w : c.stderr) words += (words.empty() ? "`" : ", `") + w + "`";
+    for (const auto& w : c.stdout) words += (words.empty() ? "stdout `" : ", stdout `") + w + "`";
     out << "| " << Cell(c.name) << " | " << Cell(c.what) << " | " << c.exit_code << " | "
         << Cell(words) << " |\n";
   }

@@ -226,9 +226,10 @@ TEST(BadInputDocs, TableIsCurrent) {
   const auto b = doc.find(begin), e = doc.find(end);
   ASSERT_NE(b, std::string::npos);
   ASSERT_NE(e, std::string::npos);
-  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()),
-            probecal::bad_input::MarkdownTable(AllCases()))
-      << "run: probecal_bad_input_tests --markdown and paste the table into docs/bad-input.md";
+  EXPECT_TRUE(doc.substr(b + begin.size(), e - b - begin.size()) ==
+              probecal::bad_input::MarkdownTable(AllCases()))
+      << "docs/bad-input.md's table differs from the cases: run probecal_bad_input_tests "
+         "--markdown and paste its output between the markers";
   EXPECT_GE(AllCases().size(), 150U) << "issue 17 asks for at least 150 cases";
 }
 

@@ -8,6 +8,7 @@ probecal_add_gtest(probecal_core_tests
     coefficients_test.cpp
     delimited_text_test.cpp
     file_io_test.cpp
+    temporary_files_test.cpp
     flow_angles_test.cpp
     hemisphere_probe_test.cpp
     local_surface_test.cpp

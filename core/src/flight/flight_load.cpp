@@ -51,11 +51,16 @@ Result<InsSeries> LoadIns(const StreamFile& s, std::vector<std::string>& notes) 
   const std::string_view bytes = file->view();
   auto r = instruments::ReadVn300Stream(bytes);
   if (!r) return std::unexpected(r.error().At(Name(s.file)));
-  if (r->crc_failures || r->skipped_bytes || r->incomplete_packets || r->truncated_tail) {
+  if (r->crc_failures || r->skipped_bytes || r->incomplete_packets || r->truncated_tail ||
+      r->duplicate_packets) {
     notes.push_back(Name(s.file) + ": " + std::to_string(r->packets) + " packets, " +
                     std::to_string(r->crc_failures) + " CRC failures, " +
                     std::to_string(r->skipped_bytes) + " skipped bytes, " +
-                    std::to_string(r->incomplete_packets) + " packets without a needed field");
+                    std::to_string(r->incomplete_packets) + " packets without a needed field, " +
+                    std::to_string(r->duplicate_packets) + " repeated packets dropped" +
+                    (r->truncated_tail ? ", the capture ends mid-packet (" +
+                                             std::to_string(r->truncated_tail) + " bytes)"
+                                       : std::string()));
   }
   return std::move(r->ins);
 }

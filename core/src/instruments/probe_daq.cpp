@@ -207,11 +207,7 @@ Result<ProbeDaqFile> ReadProbeDaqFile(std::string_view bytes, const ProbeDaqRead
       s.reference_pa.push_back(row[kReference]);
     }
   }
-  if (s.time_s.size() < 2) {
-    return csv::LineError(hl, ho,
-                          s.time_s.empty() ? "no samples after the column header"
-                                           : "one sample after the column header: nothing to align");
-  }
+  if (s.time_s.empty()) return csv::LineError(hl, ho, "no samples after the column header");
   return file;
 }
 

@@ -1,5 +1,7 @@
 // Reading a raw VN-300 serial capture into an InsSeries, and writing one.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "probecal/core/instruments/vn300.hpp"
@@ -97,6 +99,9 @@ std::uint64_t ToNanoseconds(double seconds) {
 
 }  // namespace
 
+// Longer than any VN binary packet (the largest layout is a few hundred bytes).
+constexpr std::size_t kMaxTailBytes = 600;
+
 Result<Vn300StreamResult> ReadVn300Stream(std::string_view text) {
   const std::span<const std::uint8_t> bytes = AsBytes(text);
   Vn300StreamResult result;
@@ -105,6 +110,8 @@ Result<Vn300StreamResult> ReadVn300Stream(std::string_view text) {
   std::size_t pos = 0;
   const std::size_t n = bytes.size();
   std::size_t last_sync = 0;  // offset of the last sync byte in the capture
+  std::span<const std::uint8_t> previous;  // the last packet appended
+  std::size_t packet_end = 0;              // just after the last good packet
   for (std::size_t i = n; i-- > 0;) {
     if (bytes[i] == kVnSync) {
       last_sync = i;
@@ -159,12 +166,42 @@ Result<Vn300StreamResult> ReadVn300Stream(std::string_view text) {
       continue;
     }
     ++result.packets;
+    const std::size_t at = pos;
     pos += layout.total;
+    packet_end = pos;
     if (auto row = RowOf(*packet)) {
+      // A packet sent twice (loggers re-send a buffer) is dropped and counted; any other packet
+      // that does not advance TimeStartup is an error naming its byte offset (the resampler's
+      // "t_in[1001] does not increase" named neither the file nor the place before, issue 17).
+      const auto& t = result.ins.time_s;
+      if (!t.empty() && !(row->time_s > t.back())) {
+        const bool same = previous.size() == packet_bytes.size() &&
+                          std::equal(previous.begin(), previous.end(), packet_bytes.begin());
+        if (same) {
+          ++result.duplicate_packets;
+          continue;
+        }
+        char text_buf[200];
+        std::snprintf(text_buf, sizeof text_buf,
+                      "VN packet: TimeStartup %.6f s does not follow the previous packet's "
+                      "%.6f s",
+                      row->time_s, t.back());
+        return std::unexpected(
+            Error{ErrorCode::kParse, text_buf, {}, 0, static_cast<std::int64_t>(at)});
+      }
+      previous = packet_bytes;
       Append(result.ins, *row, any_gps, all_status);
     } else {
       ++result.incomplete_packets;
     }
+  }
+  // A capture cut inside its last packet whose payload holds a 0xFA: the bytes after the last good
+  // packet were skipped one by one; they are that packet's start, a truncated tail.
+  if (result.truncated_tail == 0 && result.packets > 0 && packet_end < n &&
+      bytes[packet_end] == kVnSync && n - packet_end <= kMaxTailBytes &&
+      result.skipped_bytes >= n - packet_end) {
+    result.truncated_tail = n - packet_end;
+    result.skipped_bytes -= n - packet_end;
   }
   if (!all_status) result.ins.ins_status.clear();
   if (result.ins.size() == 0) {

@@ -73,7 +73,7 @@ LogSummary SummariseLog(const FlightLog& log) {
     // burst, not the logging rate (issue 17: "111111 Hz").
     const double span = entry.last_time_s - entry.first_time_s;
     const double mean_rate =
-        entry.rows >= 3 && span >= 1.0 ? static_cast<double>(entry.rows - 1) / span : kNaN;
+        entry.rows >= 2 && span >= 0.1 ? static_cast<double>(entry.rows - 1) / span : kNaN;
     if (!std::isfinite(mean_rate)) {
       entry.median_rate_hz = kNaN;
     } else if (entry.median_rate_hz > 10.0 * mean_rate) {

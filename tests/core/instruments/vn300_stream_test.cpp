@@ -80,11 +80,11 @@ TEST(Vn300Stream, OptionalColumnsStayEmptyWhenAbsent) {
 }
 
 TEST(Vn300Stream, ResynchronisesThroughAsciiGarbageCorruptionAndATruncatedTail) {
-  const flight::InsSeries in = Flight(10, true, true);
+  const flight::InsSeries in = Flight(12, true, true);
   const std::string all = EncodeVn300Binary(in);
-  const std::size_t packet = all.size() / 10;
-  std::string capture = "\x12\x34garbage";  // 9 bytes of noise
-  capture += all.substr(1);                 // starts mid-packet
+  const std::size_t packet = all.size() / 12;
+  std::string capture = "\x12\x34garbage";        // 9 bytes of noise
+  capture += all.substr(1, 10 * packet - 1);       // starts mid-packet: packets 1..9
   capture.insert(capture.size() - 3 * packet,
                  "$VNRRG,27,+006.380,+000.023,-001.953,+1.0640,-0.2531,+3.0614,+00.005,+00.344,"
                  "-09.758,-0.001222,-0.000450,-0.001218*4F\r\n");
@@ -93,11 +93,11 @@ TEST(Vn300Stream, ResynchronisesThroughAsciiGarbageCorruptionAndATruncatedTail) 
   capture += corrupt;  // fails its CRC
   capture += "\xFA";   // a stray sync byte
   capture += "$VNASY,1*XX\r\n";
-  capture += all.substr(0, packet);           // packet 0 again
-  capture += all.substr(packet, packet / 2);  // cut by the end of the capture
+  capture += all.substr(10 * packet, packet);          // packet 10
+  capture += all.substr(11 * packet, packet / 2);      // cut by the end of the capture
   auto r = ReadVn300Stream(capture);
   ASSERT_TRUE(r) << r.error().message;
-  EXPECT_EQ(r->packets, 10u);  // 9 whole + packet 0 again
+  EXPECT_EQ(r->packets, 10u);  // packets 1..9 and 10
   EXPECT_EQ(r->crc_failures, 1u);
   EXPECT_EQ(r->ascii_lines, 2u);
   EXPECT_EQ(r->truncated_tail, packet / 2);
@@ -107,7 +107,25 @@ TEST(Vn300Stream, ResynchronisesThroughAsciiGarbageCorruptionAndATruncatedTail) 
   ASSERT_EQ(r->ins.size(), 10u);
   EXPECT_NEAR(r->ins.time_s[0], in.time_s[1], 1e-9);
   EXPECT_NEAR(r->ins.time_s[8], in.time_s[9], 1e-9);
-  EXPECT_NEAR(r->ins.time_s[9], in.time_s[0], 1e-9);
+  EXPECT_NEAR(r->ins.time_s[9], in.time_s[10], 1e-9);
+}
+
+// Issue 17: a packet sent twice is dropped and counted; one that goes back in time is an error
+// naming its byte offset.
+TEST(Vn300Stream, RepeatedPacketsDroppedAndTimeGoingBackRefused) {
+  const flight::InsSeries in = Flight(6, true, true);
+  const std::string all = EncodeVn300Binary(in);
+  const std::size_t packet = all.size() / 6;
+  auto twice = ReadVn300Stream(all.substr(0, 3 * packet) + all.substr(2 * packet));
+  ASSERT_TRUE(twice) << twice.error().message;
+  EXPECT_EQ(twice->duplicate_packets, 1u);
+  EXPECT_EQ(twice->ins.size(), 6u);
+  const std::string swapped = all.substr(0, 2 * packet) + all.substr(3 * packet, packet) +
+                              all.substr(2 * packet, packet) + all.substr(4 * packet);
+  auto back = ReadVn300Stream(swapped);
+  ASSERT_FALSE(back);
+  EXPECT_EQ(back.error().offset, static_cast<std::int64_t>(3 * packet));
+  EXPECT_NE(back.error().message.find("does not follow"), std::string::npos);
 }
 
 TEST(Vn300Stream, UsesTimeAttitudeImuAndInsGroupsWhenCommonIsAbsent) {
@@ -121,7 +139,9 @@ TEST(Vn300Stream, UsesTimeAttitudeImuAndInsGroupsWhenCommonIsAbsent) {
   p.ins.velocity_ned_mps = Vec3f{1.0f, 2.0f, 3.0f};
   Vn300Packet missing = p;
   missing.ins.velocity_ned_mps.reset();
-  auto r = ReadVn300Stream(Packet(p) + Packet(missing) + Packet(p));
+  Vn300Packet later = p;
+  later.time.time_startup_ns = 2'505'000'000ull;
+  auto r = ReadVn300Stream(Packet(p) + Packet(missing) + Packet(later));
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->packets, 3u);
   EXPECT_EQ(r->incomplete_packets, 1u);

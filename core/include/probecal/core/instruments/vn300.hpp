@@ -141,6 +141,7 @@ struct Vn300StreamResult {
   std::size_t ascii_lines = 0;         // `$VN...` lines between packets
   std::size_t skipped_bytes = 0;       // bytes that belong to no packet and no ASCII line
   std::size_t truncated_tail = 0;      // bytes of an incomplete last packet
+  std::size_t duplicate_packets = 0;   // packets identical to the one before (dropped)
   std::int64_t first_sync_offset = -1;
 };
 
