@@ -70,13 +70,12 @@ int RunApply(const QStringList& arguments) {
     *slot = *v;
   }
   // Bounds of any air a probe is calibrated or flown in, with room to spare.
-  if (options.ambient.temperature_k && !(*options.ambient.temperature_k > 0.0 &&
-                                         *options.ambient.temperature_k <= 1000.0)) {
+  if (options.ambient.temperature_k &&
+      !(*options.ambient.temperature_k > 0.0 && *options.ambient.temperature_k <= 1000.0)) {
     return FailUsage("apply", QStringLiteral("--temperature-k must lie in (0, 1000]"));
   }
-  if (options.ambient.reference_pressure_pa &&
-      !(*options.ambient.reference_pressure_pa > 0.0 &&
-        *options.ambient.reference_pressure_pa <= 1.5e6)) {
+  if (options.ambient.reference_pressure_pa && !(*options.ambient.reference_pressure_pa > 0.0 &&
+                                                 *options.ambient.reference_pressure_pa <= 1.5e6)) {
     return FailUsage("apply", QStringLiteral("--reference-pressure-pa must lie in (0, 1.5e6]"));
   }
   if (options.ambient.relative_humidity_pct && !(*options.ambient.relative_humidity_pct >= 0.0 &&
@@ -95,9 +94,7 @@ int RunApply(const QStringList& arguments) {
   auto flow =
       ApplyCalibration(cal, calibration::SeriesFor(*table, cal.probe.ports), options, &summary);
   if (!flow) return Fail("apply", flow.error());
-  if (auto ok =
-          WriteFileAtomically(out_path, calibration::FormatFlowTable(*table, *flow));
-      !ok) {
+  if (auto ok = WriteFileAtomically(out_path, calibration::FormatFlowTable(*table, *flow)); !ok) {
     return Fail("apply", ok.error(), kExitFailure);
   }
   std::fprintf(stderr,

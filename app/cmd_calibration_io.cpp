@@ -164,9 +164,7 @@ int RunCompare(const QStringList& arguments) {
   const std::string csv_path = PathValue(parser, QStringLiteral("csv"));
   if (int rc = RefuseOutput("compare", csv_path, {}); rc != 0) return rc;
   if (parser.isSet(QStringLiteral("csv"))) {
-    if (auto ok = WriteFileAtomically(csv_path,
-                                      calibration::ComparePointsCsv(*report));
-        !ok) {
+    if (auto ok = WriteFileAtomically(csv_path, calibration::ComparePointsCsv(*report)); !ok) {
       return Fail("compare", ok.error(), kExitFailure);
     }
   }

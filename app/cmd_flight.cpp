@@ -83,8 +83,8 @@ int RunProcess(const QStringList& arguments) {
   for (const std::string& out : {out_file, csv_file}) {
     if (int rc = RefuseOutput(kCommand, out, FlightInputs(*config)); rc != 0) return rc;
   }
-  if (!csv_file.empty() && std::filesystem::weakly_canonical(csv_file) ==
-                               std::filesystem::weakly_canonical(out_file)) {
+  if (!csv_file.empty() &&
+      std::filesystem::weakly_canonical(csv_file) == std::filesystem::weakly_canonical(out_file)) {
     return FailUsage(kCommand, QStringLiteral("-o and --csv name the same file"));
   }
   auto cal = ResolveCalibration(*config, parser);
@@ -105,8 +105,7 @@ int RunProcess(const QStringList& arguments) {
   const flight::WindProvenance prov = MakeProvenance(*config, *cal, arguments, corrections);
   const flight::WindSeries& wind = product->result.wind;
   const auto t1 = std::chrono::steady_clock::now();
-  if (auto ok = WriteWindFiles(out_file, csv_file, wind, prov);
-      !ok) {
+  if (auto ok = WriteWindFiles(out_file, csv_file, wind, prov); !ok) {
     return Fail(kCommand, ok.error(), kExitFailure);
   }
   const auto t2 = std::chrono::steady_clock::now();

@@ -36,11 +36,12 @@ int RunGui(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::fputs("usage: probecal [gui] [--db LIBRARY.db] [--rig RIG.json]\n"
-                 "The probecal workstation (Qt GUI): Rig, Sweep, Fit, Probe library and Flight\n"
-                 "panels. Needs a display (or QT_QPA_PLATFORM=offscreen). SIGTERM, SIGINT and\n"
-                 "SIGHUP close it like the close button (docs/workstation.md).\n",
-                 stdout);
+      std::fputs(
+          "usage: probecal [gui] [--db LIBRARY.db] [--rig RIG.json]\n"
+          "The probecal workstation (Qt GUI): Rig, Sweep, Fit, Probe library and Flight\n"
+          "panels. Needs a display (or QT_QPA_PLATFORM=offscreen). SIGTERM, SIGINT and\n"
+          "SIGHUP close it like the close button (docs/workstation.md).\n",
+          stdout);
       return kExitOk;
     }
   }

@@ -185,11 +185,12 @@ int RunProbe(const QStringList& arguments) {
   if (sub == QStringLiteral("list")) return ProbeListOrShow(arguments, false);
   if (sub == QStringLiteral("show")) return ProbeListOrShow(arguments, true);
   if (sub == QStringLiteral("--help") || sub == QStringLiteral("-h")) {
-    std::fputs("usage: probecal probe add NAME [--serial S] [--db PATH]\n"
-               "       probecal probe list [--json] [--db PATH]\n"
-               "       probecal probe show NAME [--json] [--db PATH]\n"
-               "(probecal probe add --help for the options of each)\n",
-               stdout);
+    std::fputs(
+        "usage: probecal probe add NAME [--serial S] [--db PATH]\n"
+        "       probecal probe list [--json] [--db PATH]\n"
+        "       probecal probe show NAME [--json] [--db PATH]\n"
+        "(probecal probe add --help for the options of each)\n",
+        stdout);
     return kExitOk;
   }
   return FailUsage("probe", QStringLiteral("usage: probecal probe add|list|show ... [--db PATH]"));
@@ -229,11 +230,13 @@ int RunCalibrations(const QStringList& arguments) {
 
 int RunImport(const QStringList& arguments) {
   if (arguments.value(1) == QStringLiteral("calibration")) return ImportCalibration(arguments);
-  if (arguments.value(1) == QStringLiteral("--help") || arguments.value(1) == QStringLiteral("-h")) {
-    std::fputs("usage: probecal import pcf FILE... --probe NAME [--db PATH]\n"
-               "       probecal import calibration FILE --probe NAME [--db PATH]\n"
-               "(probecal import pcf --help for the options of each)\n",
-               stdout);
+  if (arguments.value(1) == QStringLiteral("--help") ||
+      arguments.value(1) == QStringLiteral("-h")) {
+    std::fputs(
+        "usage: probecal import pcf FILE... --probe NAME [--db PATH]\n"
+        "       probecal import calibration FILE --probe NAME [--db PATH]\n"
+        "(probecal import pcf --help for the options of each)\n",
+        stdout);
     return kExitOk;
   }
   if (arguments.value(1) != QStringLiteral("pcf")) {

@@ -8,11 +8,11 @@
 #include <cstdio>
 
 #include "cli_support.hpp"
-#include "flight_support.hpp"
-#include "probecal/core/flight/flight_config.hpp"
 #include "commands.hpp"
+#include "flight_support.hpp"
 #include "probecal/calibration/calibration_report.hpp"
 #include "probecal/calibration/flight_analysis.hpp"
+#include "probecal/core/flight/flight_config.hpp"
 #include "probecal/ui/calibration_report.hpp"
 #include "probecal/ui/flight_report.hpp"
 #include "store_support.hpp"

@@ -153,8 +153,8 @@ int RunRig(const QStringList& arguments) {
       auto seconds = Number(actions, ++i, "sample");
       if (!seconds) return Fail("rig", seconds.error());
       if (!(*seconds > 0.0 && *seconds <= kMaxSampleSeconds)) {
-        return FailUsage("rig", QStringLiteral("sample SECONDS must lie in (0, %1]")
-                                    .arg(kMaxSampleSeconds));
+        return FailUsage(
+            "rig", QStringLiteral("sample SECONDS must lie in (0, %1]").arg(kMaxSampleSeconds));
       }
     } else if (a != QStringLiteral("status") && a != QStringLiteral("home") &&
                a != QStringLiteral("stop")) {

@@ -143,9 +143,8 @@ int RunSweep(const QStringList& arguments) {
   const bool json = parser.isSet(QStringLiteral("json"));
   // With --events (or --json) stdout carries JSON only; the plain lines go to stderr.
   FILE* text = json || parser.isSet(QStringLiteral("events")) ? stderr : stdout;
-  std::fprintf(text, "sweep %lld: %d points%s\n",
-               static_cast<long long>(record.id), record.planned_points,
-               resume ? " (resuming)" : "");
+  std::fprintf(text, "sweep %lld: %d points%s\n", static_cast<long long>(record.id),
+               record.planned_points, resume ? " (resuming)" : "");
   if (parser.isSet(QStringLiteral("events"))) {  // the first event: which sweep this is
     std::printf("%s\n", nlohmann::json{{"event", "sweep"},
                                        {"sweep_id", record.id},

@@ -16,13 +16,15 @@ void AddDbOption(QCommandLineParser& parser) {
 
 Result<calibration::ProbeStore> OpenStore(const QCommandLineParser& parser,
                                           calibration::ProbeStore::Access access) {
-  const std::filesystem::path path = parser.isSet(QStringLiteral("db"))
-                                         ? std::filesystem::path(PathValue(parser, QStringLiteral("db")))
-                                         : calibration::ProbeStore::DefaultPath();
+  const std::filesystem::path path =
+      parser.isSet(QStringLiteral("db"))
+          ? std::filesystem::path(PathValue(parser, QStringLiteral("db")))
+          : calibration::ProbeStore::DefaultPath();
   std::error_code ec;
   const bool existed = std::filesystem::exists(path, ec);
   auto store = calibration::ProbeStore::Open(path, access);
-  if (store && !existed) std::fprintf(stderr, "probecal: created the probe library %s\n", path.c_str());
+  if (store && !existed)
+    std::fprintf(stderr, "probecal: created the probe library %s\n", path.c_str());
   return store;
 }
 

@@ -24,8 +24,10 @@ Result<std::optional<double>> OptionalNumber(const Reader& rd, const json& obj,
 }
 
 Result<ProbeDescription> ProbeFromJson(const Reader& rd, const json& j) {
-  if (auto known = rd.OnlyKnown(j, "probe", {"serial", "model", "holes", "port_numbering", "ports",
-                                         "tip", "notes"}); !known) return std::unexpected(known.error());
+  if (auto known = rd.OnlyKnown(
+          j, "probe", {"serial", "model", "holes", "port_numbering", "ports", "tip", "notes"});
+      !known)
+    return std::unexpected(known.error());
   ProbeDescription p;
   auto serial = rd.String(j, "probe", "serial");
   auto holes = rd.Integer(j, "probe", "holes");
@@ -128,8 +130,11 @@ Status CrossValidationFromJson(const Reader& rd, const json& j, const std::strin
 }
 
 Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const std::string& path) {
-  if (auto known = rd.OnlyKnown(j, path, {"conditions", "method", "max_cone_deg", "n_fit", "surfaces",
-                                      "cross_validation", "local"}); !known) return std::unexpected(known.error());
+  if (auto known = rd.OnlyKnown(j, path,
+                                {"conditions", "method", "max_cone_deg", "n_fit", "surfaces",
+                                 "cross_validation", "local"});
+      !known)
+    return std::unexpected(known.error());
   SpeedCalibration s;
   auto cond = rd.Member(j, path, "conditions");
   auto method = rd.String(j, path, "method");
@@ -229,10 +234,13 @@ Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::st
   if (!parsed) return std::unexpected(parsed.error());
   const json& doc = *parsed;
   // One rule for every probecal document: a member no version defines is an error, not ignored.
-  if (auto known = rd.OnlyKnown(doc, "", {"schema", "schema_version", "probe", "coefficients",
-                                      "angle_convention", "min_denominator_fraction",
-                                      "cone_margin_deg", "speed_variable", "speeds", "validation",
-                                      "speed_reports", "warnings", "provenance", "uncertainty"}); !known) return std::unexpected(known.error());
+  if (auto known =
+          rd.OnlyKnown(doc, "",
+                       {"schema", "schema_version", "probe", "coefficients", "angle_convention",
+                        "min_denominator_fraction", "cone_margin_deg", "speed_variable", "speeds",
+                        "validation", "speed_reports", "warnings", "provenance", "uncertainty"});
+      !known)
+    return std::unexpected(known.error());
   CalibrationDocument d;
   ProbeCalibration& c = d.calibration;
   auto probe = rd.Member(doc, "", "probe");

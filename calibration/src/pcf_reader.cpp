@@ -233,7 +233,8 @@ Result<PcfFile> ParsePcf(std::string_view bytes, std::string_view source_name) {
                   std::isfinite(p.temperature_k);
     for (int k = 0; k < f.ports; ++k) finite = finite && std::isfinite(p.port_pa[k]);
     if (!finite) {
-      return MakeParseError(src, lines[i].number, "a pressure or temperature overflows in SI units");
+      return MakeParseError(src, lines[i].number,
+                            "a pressure or temperature overflows in SI units");
     }
     if (!(p.cone_deg >= 0.0 && p.cone_deg < 90.0) || !(p.static_abs_pa > 0.0) ||
         !(p.temperature_k > 0.0)) {

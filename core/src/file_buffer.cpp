@@ -80,10 +80,10 @@ Result<FileBuffer> FileBuffer::Read(const std::filesystem::path& path) {
   if (!out.Reserve(first)) return std::unexpected(IoError(path, "out of memory for the file"));
   for (;;) {
     if (out.size_ == out.capacity_ && out.capacity_ >= limit) {
-      return std::unexpected(Error{ErrorCode::kInvalidArgument,
-                                   "more than " + std::to_string(limit >> 20) +
-                                       " MiB: not an input this program reads",
-                                   path.string(), 0, -1});
+      return std::unexpected(Error{
+          ErrorCode::kInvalidArgument,
+          "more than " + std::to_string(limit >> 20) + " MiB: not an input this program reads",
+          path.string(), 0, -1});
     }
     if (out.size_ == out.capacity_ && !out.Reserve(2 * out.capacity_)) {
       return std::unexpected(IoError(path, "out of memory for the file"));

@@ -34,8 +34,8 @@ struct Descriptor {
 Status CheckInputKind(const std::filesystem::path& path, const struct stat& st) {
   if (S_ISDIR(st.st_mode)) return std::unexpected(IoError(path, "is a directory, not a file"));
   if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode)) {
-    return std::unexpected(IoError(path, "is a device or socket, not a file",
-                                   ErrorCode::kInvalidArgument));
+    return std::unexpected(
+        IoError(path, "is a device or socket, not a file", ErrorCode::kInvalidArgument));
   }
   return {};
 }
@@ -67,9 +67,10 @@ Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t
   for (;;) {
     if (want == 0) want = kChunk;
     if (used + want > limit) {
-      return std::unexpected(IoError(path, "more than " + std::to_string(limit >> 20) +
-                                               " MiB: not an input this program reads",
-                                     ErrorCode::kInvalidArgument));
+      return std::unexpected(IoError(
+          path,
+          "more than " + std::to_string(limit >> 20) + " MiB: not an input this program reads",
+          ErrorCode::kInvalidArgument));
     }
     bytes.resize(used + want);
     std::size_t got = 0;
@@ -129,9 +130,8 @@ Status CheckOutputPath(const std::filesystem::path& output,
   const std::filesystem::path dir = target->has_parent_path() ? target->parent_path() : ".";
   struct stat d {};
   if (::stat(dir.c_str(), &d) != 0 || !S_ISDIR(d.st_mode)) {
-    return std::unexpected(
-        IoError(output, "the folder " + dir.string() + " does not exist",
-                ErrorCode::kInvalidArgument));
+    return std::unexpected(IoError(output, "the folder " + dir.string() + " does not exist",
+                                   ErrorCode::kInvalidArgument));
   }
   return {};
 }

@@ -53,7 +53,8 @@ int UsableTerms(const Eigen::MatrixXd& qr_matrix, int terms) {
 Status CheckSamples(const SurfaceSamples& s) {
   if (s.outputs == nullptr || s.x.size() != s.y.size() ||
       static_cast<std::size_t>(s.outputs->rows()) != s.x.size()) {
-    return MakeError(ErrorCode::kInvalidArgument, "surface fit: inputs and outputs differ in length");
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "surface fit: inputs and outputs differ in length");
   }
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) ||
@@ -69,8 +70,8 @@ Status CheckSamples(const SurfaceSamples& s) {
 
 Status OrderSelectionOptions::Validate() const {
   if (min_order < 1 || max_order > kMaxSurfaceOrder || min_order > max_order) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "order range must satisfy 1 <= min <= max <= " + std::to_string(kMaxSurfaceOrder));
+    return MakeError(ErrorCode::kInvalidArgument, "order range must satisfy 1 <= min <= max <= " +
+                                                      std::to_string(kMaxSurfaceOrder));
   }
   if (folds < 2) return MakeError(ErrorCode::kInvalidArgument, "cross-validation needs >= 2 folds");
   if (!(tolerance >= 0.0 && tolerance < 1.0)) {
@@ -146,10 +147,8 @@ Result<OrderSelection> SelectOrdersByCrossValidation(const SurfaceSamples& s,
         usable[k - options.min_order] = false;
         continue;
       }
-      const Eigen::MatrixXd c = qr.matrixQR()
-                                    .topLeftCorner(t, t)
-                                    .triangularView<Eigen::Upper>()
-                                    .solve(qty.topRows(t));
+      const Eigen::MatrixXd c =
+          qr.matrixQR().topLeftCorner(t, t).triangularView<Eigen::Upper>().solve(qty.topRows(t));
       const Eigen::MatrixXd residual = a_test.leftCols(t) * c - Rows(*s.outputs, test);
       sse.row(k - options.min_order) += residual.colwise().squaredNorm();
     }
@@ -164,7 +163,8 @@ Result<OrderSelection> SelectOrdersByCrossValidation(const SurfaceSamples& s,
   for (Eigen::Index j = 0; j < m; ++j) {
     const double best = out.cv_rmse.col(j).minCoeff();
     if (!std::isfinite(best)) {
-      return MakeError(ErrorCode::kNumerical, "surface fit: no order could be fitted (rank deficient)");
+      return MakeError(ErrorCode::kNumerical,
+                       "surface fit: no order could be fitted (rank deficient)");
     }
     int chosen = options.min_order;
     for (int r = 0; r < n_orders; ++r) {
@@ -187,18 +187,18 @@ Result<std::vector<PolynomialSurface>> FitPolynomialSurfaces(const SurfaceSample
   }
   for (int k : orders) {
     if (k < 0 || k > kMaxSurfaceOrder) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       "surface order " + std::to_string(k) + " outside 0.." +
-                           std::to_string(kMaxSurfaceOrder));
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          "surface order " + std::to_string(k) + " outside 0.." + std::to_string(kMaxSurfaceOrder));
     }
   }
   const int top = *std::ranges::max_element(orders);
   const int terms_top = TermCount(top);
   const std::size_t n = s.x.size();
   if (n < static_cast<std::size_t>(terms_top) + 1) {
-    return MakeError(ErrorCode::kNumerical,
-                     "surface fit: order " + std::to_string(top) + " needs more than " +
-                         std::to_string(terms_top) + " points, have " + std::to_string(n));
+    return MakeError(ErrorCode::kNumerical, "surface fit: order " + std::to_string(top) +
+                                                " needs more than " + std::to_string(terms_top) +
+                                                " points, have " + std::to_string(n));
   }
   std::vector<std::size_t> all(n);
   std::iota(all.begin(), all.end(), std::size_t{0});
@@ -214,10 +214,9 @@ Result<std::vector<PolynomialSurface>> FitPolynomialSurfaces(const SurfaceSample
       return MakeError(ErrorCode::kNumerical, "surface fit: order " + std::to_string(orders[j]) +
                                                   " is rank deficient on these points");
     }
-    const Eigen::VectorXd c = qr.matrixQR()
-                                  .topLeftCorner(t, t)
-                                  .triangularView<Eigen::Upper>()
-                                  .solve(qty.col(static_cast<Eigen::Index>(j)).head(t));
+    const Eigen::VectorXd c =
+        qr.matrixQR().topLeftCorner(t, t).triangularView<Eigen::Upper>().solve(
+            qty.col(static_cast<Eigen::Index>(j)).head(t));
     PolynomialSurface surface;
     surface.order = orders[j];
     surface.scaling = scaling;

@@ -108,7 +108,8 @@ Status TemporaryOutput::Commit() {
         named_ = name;
       } else {
         Unlist(slot_);
-        if (errno != EEXIST || attempt > 100) return std::unexpected(IoError(target_, "link failed"));
+        if (errno != EEXIST || attempt > 100)
+          return std::unexpected(IoError(target_, "link failed"));
       }
     }
   }

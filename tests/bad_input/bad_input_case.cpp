@@ -49,10 +49,14 @@ void ReadFile(const std::filesystem::path& file, std::vector<Case>& cases) {
     if (cases.empty()) Die(where, "a key before the first [case]");
     Case& c = cases.back();
     if (line[0] == ' ' || line[0] == '\t') {  // continues the previous setup/run/what
-      if (last_key == "setup") Append(c.setup, Trim(line));
-      else if (last_key == "run") Append(c.run, Trim(line));
-      else if (last_key == "what") c.what += " " + Trim(line);
-      else Die(where, "only what/setup/run continue on indented lines");
+      if (last_key == "setup")
+        Append(c.setup, Trim(line));
+      else if (last_key == "run")
+        Append(c.run, Trim(line));
+      else if (last_key == "what")
+        c.what += " " + Trim(line);
+      else
+        Die(where, "only what/setup/run continue on indented lines");
       continue;
     }
     const auto colon = line.find(':');
@@ -60,19 +64,28 @@ void ReadFile(const std::filesystem::path& file, std::vector<Case>& cases) {
     const std::string key = line.substr(0, colon);
     const std::string value = Trim(line.substr(colon + 1));
     last_key = key;
-    if (key == "what") c.what = value;
-    else if (key == "setup") Append(c.setup, value);
-    else if (key == "run") Append(c.run, value);
-    else if (key == "stderr") c.stderr.push_back(value);
-    else if (key == "stdout") c.stdout.push_back(value);
-    else if (key == "may-change") c.may_change.push_back(value);
-    else if (key == "memory-limit") c.memory_limit = value != "off";
+    if (key == "what")
+      c.what = value;
+    else if (key == "setup")
+      Append(c.setup, value);
+    else if (key == "run")
+      Append(c.run, value);
+    else if (key == "stderr")
+      c.stderr.push_back(value);
+    else if (key == "stdout")
+      c.stdout.push_back(value);
+    else if (key == "may-change")
+      c.may_change.push_back(value);
+    else if (key == "memory-limit")
+      c.memory_limit = value != "off";
     else if (key == "exit" || key == "timeout") {
       double v = 0;
       const auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
       if (ec != std::errc() || p != value.data() + value.size()) Die(where, "not a number");
-      if (key == "exit") c.exit_code = static_cast<int>(v);
-      else c.timeout_s = v;
+      if (key == "exit")
+        c.exit_code = static_cast<int>(v);
+      else
+        c.timeout_s = v;
     } else {
       Die(where, "unknown key '" + key + "'");
     }
@@ -82,9 +95,12 @@ void ReadFile(const std::filesystem::path& file, std::vector<Case>& cases) {
 std::string Cell(std::string text) {
   std::string out;
   for (char ch : text) {
-    if (ch == '|') out += "\\|";
-    else if (ch == '\n') out += ' ';
-    else out += ch;
+    if (ch == '|')
+      out += "\\|";
+    else if (ch == '\n')
+      out += ' ';
+    else
+      out += ch;
   }
   return out;
 }

@@ -12,17 +12,17 @@
 namespace probecal::bad_input {
 
 struct Case {
-  std::string name;                 // "group.short-name", unique
-  std::string what;                 // one line for the docs table
-  std::string setup;                // shell run before the snapshot (exit 77: skip the case)
-  std::string run;                  // shell; `probecal` is the executable under test
-  int exit_code = 2;                // expected exit status of `run`
-  std::vector<std::string> stderr;  // each must occur in stderr
-  std::vector<std::string> stdout;  // each must occur in stdout
+  std::string name;                     // "group.short-name", unique
+  std::string what;                     // one line for the docs table
+  std::string setup;                    // shell run before the snapshot (exit 77: skip the case)
+  std::string run;                      // shell; `probecal` is the executable under test
+  int exit_code = 2;                    // expected exit status of `run`
+  std::vector<std::string> stderr;      // each must occur in stderr
+  std::vector<std::string> stdout;      // each must occur in stdout
   std::vector<std::string> may_change;  // paths (relative) the command may create or change
-  double timeout_s = 20.0;          // a hang guard, not a speed assertion
-  bool memory_limit = true;         // run under `ulimit -v` (not in sanitizer builds)
-  std::string origin;               // "file.cases:line"
+  double timeout_s = 20.0;              // a hang guard, not a speed assertion
+  bool memory_limit = true;             // run under `ulimit -v` (not in sanitizer builds)
+  std::string origin;                   // "file.cases:line"
 };
 
 inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }

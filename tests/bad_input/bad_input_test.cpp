@@ -60,11 +60,14 @@ class Fixtures {
   std::string EnvFor(const Case& c) {
     const std::lock_guard lock(mutex_);
     const std::string text = c.setup + "\n" + c.run;
-    auto uses = [&](const char* var) { return text.find(std::string("$") + var) != std::string::npos; };
+    auto uses = [&](const char* var) {
+      return text.find(std::string("$") + var) != std::string::npos;
+    };
     if (uses("CAL") || uses("DB")) Make("cal.json", "fit --pcf " + Quote(Pcf()) + " -o cal.json");
     if (uses("DB")) {
       Make("lab.db", "probe add Kirk --serial 16328-11 --db lab.db && probecal import pcf " +
-                         Quote(Pcf()) + " --probe Kirk --db lab.db && probecal fit --probe Kirk "
+                         Quote(Pcf()) +
+                         " --probe Kirk --db lab.db && probecal fit --probe Kirk "
                          "--db lab.db");
     }
     if (uses("FLIGHT")) {
@@ -72,14 +75,16 @@ class Fixtures {
                          Quote((kSource / "resources/flights/orbit-laminar.json").string()) +
                          " --duration 100 --seed 3 -o flight");
     }
-    std::string env = "PROBECAL=" + Quote(PROBECAL_EXE) + " DATA=" + Quote(PROBECAL_TEST_DATA_DIR) +
-                      " SRC=" + Quote(kSource.string()) + " PCF=" + Quote(Pcf()) +
-                      " RIG=" + Quote((kSource / "resources/rigs/lab-vxm-dsa3217.json").string()) +
-                      " PLAN=" + Quote((kSource / "resources/plans/demo-coarse.json").string()) +
-                      " BIN=" + Quote(std::string(PROBECAL_TEST_DATA_DIR) +
-                                      "/flight/ardupilot/test_log_centre_position.BIN") +
-                      " ULG=" + Quote(std::string(PROBECAL_TEST_DATA_DIR) + "/flight/px4/sample.ulg");
-    env += " CAL=" + Quote((dir_ / "cal.json").string()) + " DB=" + Quote((dir_ / "lab.db").string()) +
+    std::string env =
+        "PROBECAL=" + Quote(PROBECAL_EXE) + " DATA=" + Quote(PROBECAL_TEST_DATA_DIR) +
+        " SRC=" + Quote(kSource.string()) + " PCF=" + Quote(Pcf()) +
+        " RIG=" + Quote((kSource / "resources/rigs/lab-vxm-dsa3217.json").string()) +
+        " PLAN=" + Quote((kSource / "resources/plans/demo-coarse.json").string()) + " BIN=" +
+        Quote(std::string(PROBECAL_TEST_DATA_DIR) +
+              "/flight/ardupilot/test_log_centre_position.BIN") +
+        " ULG=" + Quote(std::string(PROBECAL_TEST_DATA_DIR) + "/flight/px4/sample.ulg");
+    env += " CAL=" + Quote((dir_ / "cal.json").string()) +
+           " DB=" + Quote((dir_ / "lab.db").string()) +
            " FLIGHT=" + Quote((dir_ / "flight").string());
     return env;
   }
@@ -90,7 +95,8 @@ class Fixtures {
   ~Fixtures() { fs::remove_all(dir_); }
 
  private:
-  Fixtures() : dir_(fs::temp_directory_path() / ("probecal-bad-input-" + std::to_string(::getpid()))) {
+  Fixtures()
+      : dir_(fs::temp_directory_path() / ("probecal-bad-input-" + std::to_string(::getpid()))) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -144,13 +150,15 @@ class BadInput : public ::testing::TestWithParam<Case> {};
 TEST_P(BadInput, RefusedCleanly) {
   const Case& c = GetParam();
   SCOPED_TRACE(c.origin + " [" + c.name + "]");
-  const fs::path root = fs::temp_directory_path() /
-                        ("probecal-bad-input-case-" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("probecal-bad-input-case-" + std::to_string(::getpid()));
   const fs::path work = root / "work";
   fs::remove_all(root);
   fs::create_directories(work);
-  const std::string env = "env -u DISPLAY -u WAYLAND_DISPLAY -u XDG_RUNTIME_DIR "
-                          "QT_QPA_PLATFORM=offscreen " + Fixtures::Get().EnvFor(c);
+  const std::string env =
+      "env -u DISPLAY -u WAYLAND_DISPLAY -u XDG_RUNTIME_DIR "
+      "QT_QPA_PLATFORM=offscreen " +
+      Fixtures::Get().EnvFor(c);
   const std::string prelude =
       "set -u; cd " + Quote(work.string()) + "; probecal() { \"$PROBECAL\" \"$@\"; }\n";
   if (!c.setup.empty()) {
@@ -168,14 +176,16 @@ TEST_P(BadInput, RefusedCleanly) {
   const double slow = 1.0;
 #endif
   const std::string script = prelude + (limit ? "ulimit -v 4000000\n" : "") + c.run + "\n";
-  const int code = Shell(env + " timeout -k 5 " + std::to_string(c.timeout_s * slow) +
-                         " bash -c " + Quote(script) + " >" + Quote((root / "out").string()) +
-                         " 2>" + Quote((root / "err").string()) + " </dev/null");
+  const int code = Shell(env + " timeout -k 5 " + std::to_string(c.timeout_s * slow) + " bash -c " +
+                         Quote(script) + " >" + Quote((root / "out").string()) + " 2>" +
+                         Quote((root / "err").string()) + " </dev/null");
   const std::string out = ReadAll(root / "out"), err = ReadAll(root / "err");
   std::vector<std::string> problems;
-  if (code == 124) problems.push_back("hung (killed after " + std::to_string(c.timeout_s * slow) + " s)");
+  if (code == 124)
+    problems.push_back("hung (killed after " + std::to_string(c.timeout_s * slow) + " s)");
   if (code != c.exit_code) {
-    problems.push_back("exit " + std::to_string(code) + ", expected " + std::to_string(c.exit_code));
+    problems.push_back("exit " + std::to_string(code) + ", expected " +
+                       std::to_string(c.exit_code));
   }
   for (const auto& w : c.stderr) {
     if (err.find(w) == std::string::npos) problems.push_back("stderr lacks '" + w + "'");
@@ -185,14 +195,17 @@ TEST_P(BadInput, RefusedCleanly) {
   }
   for (const char* noise : {"terminate called", "Sanitizer", "runtime error:", "Aborted",
                             "InitGoogleLogging", "XDG_RUNTIME_DIR", "core dumped"}) {
-    if (err.find(noise) != std::string::npos) problems.push_back(std::string("stderr has '") + noise + "'");
+    if (err.find(noise) != std::string::npos)
+      problems.push_back(std::string("stderr has '") + noise + "'");
   }
   const Snapshot after = Take(work);
   for (const auto& [path, was] : before) {
     if (MayChange(c, path)) continue;
     const auto it = after.find(path);
-    if (it == after.end()) problems.push_back("removed: " + path);
-    else if (it->second != was) problems.push_back("changed or replaced: " + path);
+    if (it == after.end())
+      problems.push_back("removed: " + path);
+    else if (it->second != was)
+      problems.push_back("changed or replaced: " + path);
   }
   for (const auto& [path, now] : after) {
     if (!before.contains(path) && !MayChange(c, path)) problems.push_back("created: " + path);
@@ -200,7 +213,8 @@ TEST_P(BadInput, RefusedCleanly) {
   if (!problems.empty()) {
     std::string list;
     for (const auto& p : problems) list += "  - " + p + "\n";
-    ADD_FAILURE() << c.name << ":\n" << list << "stderr: " << err.substr(0, 1500)
+    ADD_FAILURE() << c.name << ":\n"
+                  << list << "stderr: " << err.substr(0, 1500)
                   << "\nstdout: " << out.substr(0, 500);
   }
   fs::remove_all(root);

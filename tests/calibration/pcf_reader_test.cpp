@@ -82,8 +82,8 @@ TEST(PcfReader, Errors) {
   ExpectError(Header(2, 1) + kColumns + kRow, 3, "CalPts 2: the header promises 3 rows");
   ExpectError(Header(0, 2000000000) + kColumns + kRow, 4, "TstPts 2000000000");
   // Brackets contradicting the Units= line (issue 17).
-  ExpectError("FileType=PCF\nNHL=7\nCalPts=1\nTstPts=0\nNP=5\nUnits=Pa C\n" + kColumns + kRow,
-              7, "contradicts Units=Pa (line 6)");
+  ExpectError("FileType=PCF\nNHL=7\nCalPts=1\nTstPts=0\nNP=5\nUnits=Pa C\n" + kColumns + kRow, 7,
+              "contradicts Units=Pa (line 6)");
   // Missing column.
   ExpectError(Header(1, 0) + "Theta[deg]\tPhi[deg]\tP1[Torr]\n" + kRow, 6, "expected 10 columns");
   // Unknown unit.

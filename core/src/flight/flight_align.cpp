@@ -67,10 +67,10 @@ Result<AlignedFlight> AlignFlight(const FlightConfig& config, const FlightStream
   const ProbeDaqSeries& daq = s.probe;
   const std::string daq_file = config.probe_daq.file.string();
   if (daq.size() < 16) {
-    return std::unexpected(Error{ErrorCode::kInvalidArgument,
-                                 "probe_daq: " + std::to_string(daq.size()) +
-                                     " samples are too few to align (16 at least)",
-                                 daq_file, 0, -1});
+    return std::unexpected(Error{
+        ErrorCode::kInvalidArgument,
+        "probe_daq: " + std::to_string(daq.size()) + " samples are too few to align (16 at least)",
+        daq_file, 0, -1});
   }
   // Five flat channels (all zero, a disconnected scanner) carry no signal to tie a clock to;
   // say so rather than "the records do not overlap" (issue 17).

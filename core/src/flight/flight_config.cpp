@@ -352,8 +352,8 @@ Result<FlightConfig> ReadFlightConfig(const std::filesystem::path& path) {
   std::error_code ec;
   if (config && !config->truth.empty() && !std::filesystem::is_regular_file(config->truth, ec)) {
     return std::unexpected(Error{ErrorCode::kInvalidArgument,
-                                 "truth: no such file " + config->truth.string(), path.string(),
-                                 0, -1});
+                                 "truth: no such file " + config->truth.string(), path.string(), 0,
+                                 -1});
   }
   return config;
 }

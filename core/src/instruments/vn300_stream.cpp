@@ -109,7 +109,7 @@ Result<Vn300StreamResult> ReadVn300Stream(std::string_view text) {
   bool all_status = true;
   std::size_t pos = 0;
   const std::size_t n = bytes.size();
-  std::size_t last_sync = 0;  // offset of the last sync byte in the capture
+  std::size_t last_sync = 0;               // offset of the last sync byte in the capture
   std::span<const std::uint8_t> previous;  // the last packet appended
   std::size_t packet_end = 0;              // just after the last good packet
   for (std::size_t i = n; i-- > 0;) {

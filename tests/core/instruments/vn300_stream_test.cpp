@@ -83,8 +83,8 @@ TEST(Vn300Stream, ResynchronisesThroughAsciiGarbageCorruptionAndATruncatedTail) 
   const flight::InsSeries in = Flight(12, true, true);
   const std::string all = EncodeVn300Binary(in);
   const std::size_t packet = all.size() / 12;
-  std::string capture = "\x12\x34garbage";        // 9 bytes of noise
-  capture += all.substr(1, 10 * packet - 1);       // starts mid-packet: packets 1..9
+  std::string capture = "\x12\x34garbage";    // 9 bytes of noise
+  capture += all.substr(1, 10 * packet - 1);  // starts mid-packet: packets 1..9
   capture.insert(capture.size() - 3 * packet,
                  "$VNRRG,27,+006.380,+000.023,-001.953,+1.0640,-0.2531,+3.0614,+00.005,+00.344,"
                  "-09.758,-0.001222,-0.000450,-0.001218*4F\r\n");
@@ -93,8 +93,8 @@ TEST(Vn300Stream, ResynchronisesThroughAsciiGarbageCorruptionAndATruncatedTail) 
   capture += corrupt;  // fails its CRC
   capture += "\xFA";   // a stray sync byte
   capture += "$VNASY,1*XX\r\n";
-  capture += all.substr(10 * packet, packet);          // packet 10
-  capture += all.substr(11 * packet, packet / 2);      // cut by the end of the capture
+  capture += all.substr(10 * packet, packet);      // packet 10
+  capture += all.substr(11 * packet, packet / 2);  // cut by the end of the capture
   auto r = ReadVn300Stream(capture);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->packets, 10u);  // packets 1..9 and 10

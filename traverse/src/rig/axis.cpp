@@ -36,7 +36,8 @@ Status AxisConfig::Validate() const {
   if (!(accel_deg_s2 >= 1e-3 && accel_deg_s2 <= 1e5)) {
     return bad("accel_deg_s2 must lie in [0.001, 1e5]");
   }
-  if (!(backlash_deg >= 0.0 && backlash_deg <= 10.0)) return bad("backlash_deg must lie in [0, 10]");
+  if (!(backlash_deg >= 0.0 && backlash_deg <= 10.0))
+    return bad("backlash_deg must lie in [0, 10]");
   if (!(timeout_factor >= 1.0 && timeout_factor <= 100.0) ||
       !(timeout_margin_s >= 0.0 && timeout_margin_s <= 3600.0)) {
     return bad("timeout_factor must be >= 1 and timeout_margin_s >= 0");
@@ -149,9 +150,9 @@ Status Axis::CheckTarget(double deg, std::int64_t from_steps, Reach reach) const
             "axis " + config_.name + ": " + Fixed(deg, 3) + " deg outside the soft limits [" +
                 Fixed(config_.min_deg, 2) + ", " + Fixed(config_.max_deg, 2) + "]" +
                 (beyond ? "; from " + Fixed(from, 3) +
-                                " deg (outside them) a move must end inside them (a jog may "
-                                "step towards them)"
-                          : ""),
+                              " deg (outside them) a move must end inside them (a jog may "
+                              "step towards them)"
+                        : ""),
             std::string(controller_->port()), 0, -1});
 }
 

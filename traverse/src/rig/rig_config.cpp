@@ -215,9 +215,9 @@ Result<ScannerSection> Scanner(const Reader& rd, const json& j) {
   if (!(s.rate_hz > 0.0)) return rd.Fail("scanner.rate_hz", "must be > 0");
   auto ch = rd.Member(j, "scanner", "channels");
   if (!ch) return std::unexpected(ch.error());
-  auto map = Channels(rd, **ch, "scanner.channels",
-                      s.driver == ScannerKind::kSerialStreamer ? streamer::kMaxChannels
-                                                               : dsa3217::kChannels);
+  auto map = Channels(
+      rd, **ch, "scanner.channels",
+      s.driver == ScannerKind::kSerialStreamer ? streamer::kMaxChannels : dsa3217::kChannels);
   if (!map) return std::unexpected(map.error());
   s.channels = *map;
   return s;

@@ -116,7 +116,8 @@ class ProbeStore {
   enum class Access { kCreate, kExisting };
   // Opens and migrates to the current schema. A file that is not a probecal database, or from
   // a newer schema, is an error naming it.
-  static Result<ProbeStore> Open(const std::filesystem::path& path, Access access = Access::kCreate);
+  static Result<ProbeStore> Open(const std::filesystem::path& path,
+                                 Access access = Access::kCreate);
 
   ProbeStore(const ProbeStore&) = delete;
   ProbeStore& operator=(const ProbeStore&) = delete;
