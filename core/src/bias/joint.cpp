@@ -411,6 +411,8 @@ Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, const Mask5
   options.function_tolerance = 1e-12;
   options.parameter_tolerance = 1e-10;
   options.num_threads = 1;
+  options.logging_type = ceres::SILENT;  // no glog lines on stderr (issue 17)
+  options.minimizer_progress_to_stdout = false;
   const auto solve = [&](Vector5& y, const Weights& weights, ceres::Solver::Summary& summary) {
     ceres::Problem problem;
     problem.AddResidualBlock(new JointCost(eval, conditioned, weights, y), nullptr, y.data());
