@@ -24,6 +24,7 @@ add_executable(probecal
   cmd_step_response.cpp
   cmd_survey.cpp
   cmd_sweep.cpp
+  sweep_lock.cpp
   fit_options.cpp
   store_support.cpp
 )

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <future>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@
 #include "probecal/calibration/sweep_setup.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
 #include "store_support.hpp"
+#include "sweep_lock.hpp"
 
 namespace probecal::app {
 namespace {
@@ -113,12 +115,16 @@ int RunSweep(const QStringList& arguments) {
                                         : calibration::ProbeStore::Access::kCreate);
   if (!store) return Fail("sweep", store.error());
   calibration::SweepRecord record;
+  std::optional<SweepLock> lock;  // held while this process runs the sweep
   if (resume) {
     bool ok = false;
     const qlonglong id = parser.value(QStringLiteral("resume")).toLongLong(&ok);
     if (!ok) return FailUsage("sweep", QStringLiteral("--resume needs a sweep id"));
     auto r = store->GetSweep(id);
     if (!r) return Fail("sweep", r.error());
+    auto locked = SweepLock::Take(store->path(), id);
+    if (!locked) return Fail("sweep", locked.error());
+    lock.emplace(std::move(*locked));
     if (r->status == calibration::SweepStatus::kComplete) {
       const std::string what = "sweep " + std::to_string(id) + " is complete; nothing to resume";
       return Fail("sweep", MakeError(ErrorCode::kInvalidArgument, what).error());
@@ -139,6 +145,9 @@ int RunSweep(const QStringList& arguments) {
       return Fail("sweep", created.error(), usage ? kExitBadInput : kExitFailure);
     }
     record = *created;
+    auto locked = SweepLock::Take(store->path(), record.id);
+    if (!locked) return Fail("sweep", locked.error());
+    lock.emplace(std::move(*locked));
   }
   const bool json = parser.isSet(QStringLiteral("json"));
   // With --events (or --json) stdout carries JSON only; the plain lines go to stderr.
