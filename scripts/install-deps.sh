@@ -10,7 +10,7 @@ PACKAGES="
   libserialport-dev libsqlite3-dev nlohmann-json3-dev libfftw3-dev libnetcdf-dev libmatio-dev
   libnlopt-cxx-dev libgtest-dev libgmock-dev libbenchmark-dev xvfb clang
   clang-19 libclang-rt-19-dev netcdf-bin
-  fonts-dejavu-core
+  fonts-dejavu-core python3-minimal util-linux
 "
 
 missing=""

@@ -15,6 +15,7 @@
 #include "probecal/core/instruments/vn300.hpp"
 #include "probecal/core/ulog/ulog_autopilot.hpp"
 #include "probecal/core/ulog/ulog_reader.hpp"
+#include "repeated_records.hpp"
 
 namespace probecal::flight {
 namespace {
@@ -42,7 +43,25 @@ Result<AutopilotSeries> LoadAutopilot(const StreamFile& s, std::vector<std::stri
   }
   auto series =
       s.format == "ulog" ? ulog::ExtractAutopilotFromUlog(*log) : dataflash::ExtractAutopilot(*log);
-  return Named(std::move(series), s.file);
+  if (!series) return Named(std::move(series), s.file);
+  AutopilotSeries& a = *series;
+  const bool ulog = s.format == "ulog";
+  auto at =
+      detail::DropRepeatedRecords(ulog ? "vehicle_attitude" : "ATT", a.attitude.time_s,
+                                  a.attitude.roll_deg, a.attitude.pitch_deg, a.attitude.yaw_deg);
+  auto gps = detail::DropRepeatedRecords(ulog ? "vehicle_gps_position" : "GPS", a.gps.time_s,
+                                         a.gps.lat_deg, a.gps.lon_deg, a.gps.alt_m, a.gps.vn,
+                                         a.gps.ve, a.gps.vd, a.gps.utc_s, a.gps.status);
+  auto asp = detail::DropRepeatedRecords(ulog ? "airspeed" : "ARSP", a.airspeed.time_s,
+                                         a.airspeed.airspeed_mps, a.airspeed.diff_pressure_pa);
+  for (const auto* r : {&at, &gps, &asp}) {
+    if (!*r) return std::unexpected(r->error().At(Name(s.file)));
+  }
+  if (const std::size_t repeats = *at + *gps + *asp; repeats > 0) {
+    notes.push_back(Name(s.file) + ": " + std::to_string(repeats) +
+                    " repeated records (same time, same values) dropped");
+  }
+  return series;
 }
 
 Result<InsSeries> LoadIns(const StreamFile& s, std::vector<std::string>& notes) {
