@@ -87,6 +87,54 @@ TEST_P(SimulatedRigTest, HomesVisitsAGridAndSamples) {
   }
 }
 
+// Issue 17 acceptance 3, on the VXM and GRBL simulators over a pseudo-terminal: a refused target
+// (either axis beyond its soft limits, a target outside them right after homing on the switches,
+// a flow angle the stage cannot reach, a number no stage has) leaves both motors where they
+// stood; after homing every accepted target lies inside the limits.
+TEST_P(SimulatedRigTest, RefusedTargetsMoveNeitherMotorAndAcceptedOnesLieInside) {
+  ASSERT_TRUE(rig_.traverse->Home());
+  const TraverseConfig& cfg = rig_.traverse->config();
+  const double step_deg = 1.0 / cfg.pitch.steps_per_degree;
+  const auto refused_and_still = [&](StageAngles target, bool flow) {
+    const StageAngles before = sim_->TrueStage();
+    auto st0 = rig_.traverse->QueryStatus();
+    ASSERT_TRUE(st0);
+    auto r = flow ? rig_.traverse->MoveToFlow(target.pitch_deg, target.yaw_deg)
+                  : rig_.traverse->MoveToStage(target);
+    ASSERT_FALSE(r) << target.pitch_deg << ", " << target.yaw_deg;
+    EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument) << r.error().ToString();
+    EXPECT_FALSE(sim_->MotorsMoving());
+    const StageAngles after = sim_->TrueStage();
+    EXPECT_EQ(after.pitch_deg, before.pitch_deg);
+    EXPECT_EQ(after.yaw_deg, before.yaw_deg);
+    auto st1 = rig_.traverse->QueryStatus();
+    ASSERT_TRUE(st1);
+    EXPECT_EQ(st1->pitch.position_steps, st0->pitch.position_steps);
+    EXPECT_EQ(st1->yaw.position_steps, st0->yaw.position_steps);
+  };
+  const double p_hi = cfg.pitch.max_deg, y_lo = cfg.yaw.min_deg;
+  // On the switches, outside the window: targets that end outside it are refused.
+  refused_and_still({0.0, y_lo - 0.5}, false);
+  refused_and_still({cfg.pitch.min_deg - 0.5, 3.0}, false);
+  refused_and_still({5.0, y_lo - 2.0}, false);
+  ASSERT_TRUE(rig_.traverse->MoveToStage({1.0, 2.0}));
+  // Inside: either axis beyond, huge and non-finite targets, an unreachable flow angle.
+  refused_and_still({p_hi + 0.1, 0.0}, false);
+  refused_and_still({0.0, y_lo - 0.1}, false);
+  refused_and_still({5.0, y_lo - 1.0}, false);
+  refused_and_still({1e300, 0.0}, false);
+  refused_and_still({0.0, std::nan("")}, false);
+  refused_and_still({80.0, 0.0}, true);
+  for (const StageAngles t : {StageAngles{p_hi, cfg.yaw.max_deg}, StageAngles{-3.0, y_lo}}) {
+    ASSERT_TRUE(rig_.traverse->MoveToStage(t));
+    const StageAngles at = sim_->TrueStage();
+    EXPECT_GE(at.pitch_deg, cfg.pitch.min_deg - step_deg);
+    EXPECT_LE(at.pitch_deg, cfg.pitch.max_deg + step_deg);
+    EXPECT_GE(at.yaw_deg, cfg.yaw.min_deg - step_deg);
+    EXPECT_LE(at.yaw_deg, cfg.yaw.max_deg + step_deg);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Rig, SimulatedRigTest,
                          ::testing::Values(Combination{ControllerKind::kVxm, ScannerKind::kDsa3217},
                                            Combination{ControllerKind::kGrbl,
