@@ -59,7 +59,8 @@ Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t
   const bool sized = S_ISREG(st.st_mode) && st.st_size > 0;
   const std::size_t limit =
       std::min(max_bytes, (sized ? static_cast<std::size_t>(st.st_size) : std::size_t{0}) +
-                              kMaxStreamInputBytes);
+                              kMaxStreamInputBytes) +
+      1;  // the byte that shows the end
   std::string bytes;
   std::size_t used = 0;
   std::size_t want = sized ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{0};

@@ -166,6 +166,7 @@ TEST(InputKind, DevicesAreRefusedAndDocumentsCapped) {
   EXPECT_EQ(capped.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(capped.error().message.find("MiB"), std::string::npos);
   EXPECT_TRUE(ReadFileBytes(big, std::size_t{4} << 20));
+  EXPECT_TRUE(ReadFileBytes(big, std::size_t{3} << 20));  // exactly the limit is within it
 }
 
 }  // namespace
