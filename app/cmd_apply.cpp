@@ -99,7 +99,8 @@ int RunApply(const QStringList& arguments) {
   }
   std::fprintf(stderr,
                "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
-               "calibrated cone, %zu outside calibrated speeds, %zu unresolved)\n",
+               "calibrated cone, %zu outside calibrated speeds, %zu unresolved: not finite, or a "
+               "static pressure at or below vacuum)\n",
                summary.samples, out_path.c_str(), summary.low_denominator, summary.outside_cone,
                summary.outside_speed, summary.invalid);
   return kExitOk;

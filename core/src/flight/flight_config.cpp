@@ -173,6 +173,8 @@ Status ReadReferenceModel(const Reader& rd, const json& s, const std::string& pa
   return {};
 }
 
+constexpr double kMaxClockOffsetS = 1e10;
+
 Status ReadStreamAlignment(const Reader& rd, const json& a, const char* key, StreamAlignment& out) {
   if (!a.contains(key)) return {};
   const std::string path = std::string("alignment.") + key;
@@ -202,6 +204,11 @@ Status ReadStreamAlignment(const Reader& rd, const json& a, const char* key, Str
     out.method = StreamAlignment::Method::kFixed;
     auto o = rd.Number(s, path, "offset_s");
     if (!o) return std::unexpected(o.error());
+    // A clock offset no logger has (a Unix time against a time since boot is ~1.7e9 s): the
+    // field named, not "the records do not overlap" (issue 17).
+    if (!(std::abs(*o) <= kMaxClockOffsetS)) {
+      return rd.Fail(path + ".offset_s", "must lie within +-1e10 s");
+    }
     out.offset_s = *o;
   } else {
     return rd.Fail(path + ".method", "expected auto, correlate, utc or fixed");
@@ -209,6 +216,9 @@ Status ReadStreamAlignment(const Reader& rd, const json& a, const char* key, Str
   if (s.contains("guess_s")) {
     auto g = rd.Number(s, path, "guess_s");
     if (!g) return std::unexpected(g.error());
+    if (!(std::abs(*g) <= kMaxClockOffsetS)) {
+      return rd.Fail(path + ".guess_s", "must lie within +-1e10 s");
+    }
     out.guess_s = *g;
   }
   return {};
