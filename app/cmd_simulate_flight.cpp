@@ -91,7 +91,14 @@ int RunSimulateFlight(const QStringList& arguments) {
   if (!parser.isSet(QStringLiteral("output"))) {
     return FailUsage(kCommand, QStringLiteral("-o DIR is required"));
   }
-  const std::filesystem::path dir = parser.value(QStringLiteral("output")).toStdString();
+  const std::filesystem::path dir = PathValue(parser, QStringLiteral("output"));
+  if (std::error_code ec;
+      std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+    return Fail(kCommand, Error{ErrorCode::kInvalidArgument,
+                                "-o: exists and is not a folder (simulate-flight writes a folder "
+                                "of files)",
+                                dir.string(), 0, -1});
+  }
   auto options = Scenario(parser);
   if (!options) return Fail(kCommand, options.error());
 
