@@ -85,6 +85,15 @@ int RunApply(const QStringList& arguments) {
 
   auto doc = calibration::ReadCalibrationFile(cal_path);
   if (!doc) return Fail("apply", doc.error());
+  // A regular file's start is looked at first: a file that is one huge line is refused before
+  // it is read (a FIFO's bytes could be read only once, so it is not peeked at).
+  if (std::error_code ec; std::filesystem::is_regular_file(in_path, ec)) {
+    auto head = ReadFilePrefix(in_path, calibration::kMaxTableHeaderBytes + 1);
+    if (!head) return Fail("apply", head.error());
+    if (auto ok = calibration::CheckFirstLineLength(*head, in_path); !ok) {
+      return Fail("apply", ok.error());
+    }
+  }
   auto bytes = ReadFileBytes(in_path);
   if (!bytes) return Fail("apply", bytes.error());
   auto table = calibration::ParsePressureTable(*bytes, in_path);

@@ -64,8 +64,21 @@ Result<ColumnRole> Classify(const std::string& field, const std::string& src, st
 
 }  // namespace
 
+Status CheckFirstLineLength(std::string_view first_bytes, std::string_view source) {
+  if (first_bytes.size() > kMaxTableHeaderBytes &&
+      first_bytes.substr(0, kMaxTableHeaderBytes + 1).find_first_of("\r\n") ==
+          std::string_view::npos) {
+    return MakeParseError(std::string(source), 1,
+                          "line is longer than " + std::to_string(kMaxTableHeaderBytes) +
+                              " bytes: not a header line");
+  }
+  return {};
+}
+
 Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_view source) {
   const std::string src(source);
+  constexpr std::size_t kMaxHeaderBytes = kMaxTableHeaderBytes;
+  if (auto ok = CheckFirstLineLength(bytes, source); !ok) return std::unexpected(ok.error());
   const auto lines = text::SplitLines(bytes);
   std::size_t i = 0;
   while (i < lines.size() &&
@@ -76,7 +89,6 @@ Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_vie
   const text::Line& header = lines[i];
   // A header names a few dozen columns; a line of megabytes is not one (a 200 MB one-line file
   // took 3 GB to be told "empty column name").
-  constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
   if (header.text.size() > kMaxHeaderBytes) {
     return MakeParseError(src, header.number,
                           "line is " + std::to_string(header.text.size()) +

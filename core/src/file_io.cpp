@@ -90,6 +90,25 @@ Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t
   return bytes;
 }
 
+Result<std::string> ReadFilePrefix(const std::filesystem::path& path, std::size_t max_bytes) {
+  Descriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (in.fd < 0) return std::unexpected(IoError(path, Errno("cannot open")));
+  struct stat st {};
+  if (::fstat(in.fd, &st) != 0) return std::unexpected(IoError(path, Errno("cannot stat")));
+  if (auto ok = CheckInputKind(path, st); !ok) return std::unexpected(ok.error());
+  std::string bytes(max_bytes, '\0');
+  std::size_t got = 0;
+  while (got < max_bytes) {
+    const ssize_t r = ::read(in.fd, bytes.data() + got, max_bytes - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) return std::unexpected(IoError(path, Errno("read error")));
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  bytes.resize(got);
+  return bytes;
+}
+
 Result<std::filesystem::path> ResolveOutputTarget(const std::filesystem::path& output) {
   std::error_code ec;
   const auto link = std::filesystem::symlink_status(output, ec);

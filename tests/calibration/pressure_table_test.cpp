@@ -71,6 +71,12 @@ TEST(PressureTable, Errors) {
   const std::string with_ambient = "P1[Pa],P2[Pa],P3[Pa],P4[Pa],P5[Pa],Pref[hPa],T[C]\n";
   ExpectError(with_ambient + "1,2,3,4,5,1013,15\n1,2,3,4,5,0,15\n", 3, "must be > 0");
   ExpectError(with_ambient + "1,2,3,4,5,1013,-300\n", 2, "below absolute zero");
+  // Issue 17: a first line of megabytes is refused from its first 64 KiB; a header line after a
+  // comment is refused by its own length.
+  ExpectError(std::string(200000, 'x'), 1, "longer than 65536 bytes: not a header line");
+  ExpectError("# a comment\n" + std::string(70000, 'P') + "\n1\n", 2, "not a header line");
+  EXPECT_FALSE(CheckFirstLineLength(std::string(70000, 'x'), "t.csv").has_value());
+  EXPECT_TRUE(CheckFirstLineLength(head + std::string(70000, 'x'), "t.csv").has_value());
 }
 
 TEST(PressureTable, OutputColumnsAndNumbers) {

@@ -34,6 +34,11 @@ struct PressureTable {
 
 Result<PressureTable> ParsePressureTable(std::string_view bytes, std::string_view source);
 
+// The longest header line a table may have, and its check on the first bytes of a file: a
+// 200 MB one-line file is refused from its first 64 KiB, before it is read (issue 17).
+inline constexpr std::size_t kMaxTableHeaderBytes = 64 * 1024;
+Status CheckFirstLineLength(std::string_view first_bytes, std::string_view source);
+
 // Hole pressures by role (the table must outlive the series).
 PressureSeries SeriesFor(const PressureTable& table, const PortMap& ports);
 

@@ -29,6 +29,10 @@ inline constexpr std::size_t kMaxJsonDocumentBytes = std::size_t{64} << 20;
 Result<std::string> ReadFileBytes(const std::filesystem::path& path,
                                   std::size_t max_bytes = static_cast<std::size_t>(-1));
 
+// At most the first `max_bytes` of a file (fewer when it is shorter): a look at its start before
+// it is read whole.
+Result<std::string> ReadFilePrefix(const std::filesystem::path& path, std::size_t max_bytes);
+
 // Refuses to read a device node or socket (`/dev/zero` as a log would be read until memory ran
 // out); `st` is the opened file's fstat.
 Status CheckInputKind(const std::filesystem::path& path, const struct stat& st);
