@@ -40,12 +40,18 @@ Status CheckInputKind(const std::filesystem::path& path, const struct stat& st) 
   return {};
 }
 
-Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t max_bytes) {
-  Descriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+// Opens `path` for reading and refuses what is not an input (CheckInputKind); `st` its fstat.
+Status OpenInput(const std::filesystem::path& path, Descriptor& in, struct stat& st) {
+  in.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (in.fd < 0) return std::unexpected(IoError(path, Errno("cannot open")));
-  struct stat st {};
   if (::fstat(in.fd, &st) != 0) return std::unexpected(IoError(path, Errno("cannot stat")));
-  if (auto ok = CheckInputKind(path, st); !ok) return std::unexpected(ok.error());
+  return CheckInputKind(path, st);
+}
+
+Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t max_bytes) {
+  Descriptor in;
+  struct stat st {};
+  if (auto ok = OpenInput(path, in, st); !ok) return std::unexpected(ok.error());
   if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > max_bytes) {
     return std::unexpected(IoError(path,
                                    std::to_string(st.st_size >> 20) + " MiB: larger than the " +
@@ -91,11 +97,9 @@ Result<std::string> ReadFileBytes(const std::filesystem::path& path, std::size_t
 }
 
 Result<std::string> ReadFilePrefix(const std::filesystem::path& path, std::size_t max_bytes) {
-  Descriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-  if (in.fd < 0) return std::unexpected(IoError(path, Errno("cannot open")));
+  Descriptor in;
   struct stat st {};
-  if (::fstat(in.fd, &st) != 0) return std::unexpected(IoError(path, Errno("cannot stat")));
-  if (auto ok = CheckInputKind(path, st); !ok) return std::unexpected(ok.error());
+  if (auto ok = OpenInput(path, in, st); !ok) return std::unexpected(ok.error());
   std::string bytes(max_bytes, '\0');
   std::size_t got = 0;
   while (got < max_bytes) {

@@ -60,6 +60,14 @@ class RigPanelTest : public QObject {
   Q_OBJECT
 
  private Q_SLOTS:
+  // The simulated rig of `controller` with a DSA3217 scanner.
+  static calibration::RigSessionOptions SimulatedRig(traverse::ControllerKind controller) {
+    calibration::RigSessionOptions o;
+    o.simulated = true;
+    o.rig = traverse::DefaultSimulatedRigConfig(controller, traverse::ScannerKind::kDsa3217);
+    return o;
+  }
+
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
     QVERIFY(dir_.isValid());
@@ -195,11 +203,7 @@ class RigPanelTest : public QObject {
     QFETCH(QString, during);
     ui::MainWindow w(dir_.filePath(QStringLiteral("f.db")));
     w.show();
-    calibration::RigSessionOptions o;
-    o.simulated = true;
-    o.rig = traverse::DefaultSimulatedRigConfig(static_cast<traverse::ControllerKind>(controller),
-                                                traverse::ScannerKind::kDsa3217);
-    QVERIFY(w.rig()->open(o));
+    QVERIFY(w.rig()->open(SimulatedRig(static_cast<traverse::ControllerKind>(controller))));
     QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
     QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
     Click(w.rigPanel(), "connect_rig");
@@ -276,11 +280,7 @@ class RigPanelTest : public QObject {
     ui::TerminationSignals termination(&w);
     QVERIFY(termination.installed());
     w.show();
-    calibration::RigSessionOptions o;
-    o.simulated = true;
-    o.rig = traverse::DefaultSimulatedRigConfig(traverse::ControllerKind::kVxm,
-                                                traverse::ScannerKind::kDsa3217);
-    QVERIFY(w.rig()->open(o));
+    QVERIFY(w.rig()->open(SimulatedRig(traverse::ControllerKind::kVxm)));
     QSignalSpy jobs(w.rig(), &ui::RigController::jobFinished);
     QSignalSpy status(w.rig(), &ui::RigController::statusChanged);
     Click(w.rigPanel(), "connect_rig");
