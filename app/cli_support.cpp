@@ -3,7 +3,11 @@
 #include <QDateTime>
 
 #include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <string_view>
 
 #include "probecal/calibration/pcf_import.hpp"
 #include "probecal/core/delimited_text.hpp"
@@ -32,6 +36,36 @@ void QuietHeadlessQtNotices() {
 }
 
 void KeepRawArguments(int argc, char** argv) { raw_arguments.assign(argv, argv + argc); }
+
+std::string CommandLine(const QStringList& arguments) {
+  // (Through QString: bytes that are not UTF-8 become U+FFFD, so JSON and NetCDF text stay valid.)
+  std::vector<std::string> words;
+  if (raw_arguments.size() > 1) {
+    for (auto it = raw_arguments.begin() + 1; it != raw_arguments.end(); ++it) {
+      words.push_back(QString::fromLocal8Bit(*it).toStdString());
+    }
+  } else {
+    for (const QString& a : arguments) words.push_back(a.toStdString());
+  }
+  // Quoted as a POSIX shell reads them back: a word with anything but [A-Za-z0-9_./=:,+@%-]
+  // goes in single quotes ('\'' for a quote inside).
+  std::string line = "probecal";
+  for (const std::string& w : words) {
+    const bool plain = !w.empty() && std::ranges::all_of(w, [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+             std::string_view("_./=:,+@%-").find(c) != std::string_view::npos;
+    });
+    line += ' ';
+    if (plain) {
+      line += w;
+      continue;
+    }
+    line += '\'';
+    for (char c : w) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
 
 std::string PathBytes(const QString& value) {
   std::string text = value.toStdString();
@@ -128,7 +162,7 @@ calibration::Provenance MakeProvenance(const std::vector<std::string>& sources,
   for (const auto& s : sources) p.sources.push_back(DescribeSource(s));
   p.created_utc = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
   p.software = std::string("probecal ") + PROBECAL_VERSION;
-  p.command = ("probecal " + arguments.join(QLatin1Char(' '))).toStdString();
+  p.command = CommandLine(arguments);
   return p;
 }
 

@@ -44,6 +44,9 @@ int RefuseOutput(std::string_view command, const std::string& output,
 // The process's own argument bytes (main keeps them): a path given with bytes that are not
 // UTF-8 ('out\xff.csv') is used as given, not as the U+FFFD of its QString.
 void KeepRawArguments(int argc, char** argv);
+// The command line as the user ran it ("probecal flight correct --config 'my flight.json'"),
+// shell-quoted, for provenance (`history`, `command`); `arguments` when main kept none.
+std::string CommandLine(const QStringList& arguments);
 // The value of option `name` as a path: the raw bytes of the argument it came from.
 std::string PathValue(const QCommandLineParser& parser, const QString& name);
 std::string PathBytes(const QString& value);

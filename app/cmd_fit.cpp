@@ -3,7 +3,10 @@
 #include <QCommandLineParser>
 
 #include <cstdio>
+#include <filesystem>
 #include <set>
+#include <string>
+#include <string_view>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -22,18 +25,44 @@ void PrintStatsRow(const char* name, const ErrorStats& s, double scale) {
               Fixed(s.bias * scale, 4).c_str(), s.n);
 }
 
+// A speed's source as the table shows it: a file by its name; a library speed's sweeps as
+// "sweep 1 (16328-3_M100.csv) + sweep 2 (…)", each stored source by its file name.
+std::string ShortSource(const std::string& source) {
+  if (!source.starts_with("sweep ")) return std::filesystem::path(source).filename().string();
+  std::string out;
+  std::size_t at = 0;
+  while (at < source.size()) {
+    const std::size_t open = source.find(" (", at);
+    const std::size_t close = open == std::string::npos ? open : source.find(')', open);
+    if (close == std::string::npos) {
+      out += source.substr(at);
+      break;
+    }
+    std::string inside = source.substr(open + 2, close - open - 2);
+    if (inside.starts_with("pcf:")) inside.erase(0, 4);
+    out +=
+        source.substr(at, open + 2 - at) + std::filesystem::path(inside).filename().string() + ")";
+    at = close + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
-void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins) {
+void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins,
+                    std::string_view probe_name) {
   const ProbeCalibration& cal = fit.calibration;
-  std::printf("probe %s  method %s  coefficients %s  speeds %zu\n", cal.probe.serial.c_str(),
+  const std::string probe = probe_name.empty() || probe_name == cal.probe.serial
+                                ? cal.probe.serial
+                                : std::string(probe_name) + " (serial " + cal.probe.serial + ")";
+  std::printf("probe %s  method %s  coefficients %s  speeds %zu\n", probe.c_str(),
               std::string(ToString(cal.speeds.front().method)).c_str(),
               std::string(ToString(cal.coefficients)).c_str(), cal.speeds.size());
   std::printf("  %-28s %6s %6s %6s  orders(alpha beta Cpt Cps)\n", "source", "Mach", "n_fit",
               "n_val");
   for (std::size_t k = 0; k < fit.speeds.size(); ++k) {
     const auto& r = fit.speeds[k];
-    const std::string name = std::filesystem::path(r.source).filename().string();
+    const std::string name = ShortSource(r.source);
     std::printf("  %-28s %6s %6zu %6zu  %d %d %d %d\n", name.c_str(),
                 Fixed(cal.speeds[k].conditions.mach, 4).c_str(), r.n_fit, r.n_validation,
                 r.orders[0], r.orders[1], r.orders[2], r.orders[3]);

@@ -69,10 +69,12 @@ int FitFromStore(const QCommandLineParser& parser, const calibration::FitOptions
     }
   }
   if (parser.isSet(QStringLiteral("json"))) {
-    std::string summary = calibration::FitSummaryJson(*fit, "");
+    std::string summary =
+        calibration::FitSummaryJson(*fit, fit->gate.passed ? out : "", probe->name);
     std::fputs(summary.c_str(), stdout);
   } else {
-    PrintFitReport(*fit, options.validation_max_cone_deg, parser.isSet(QStringLiteral("bins")));
+    PrintFitReport(*fit, options.validation_max_cone_deg, parser.isSet(QStringLiteral("bins")),
+                   probe->name);
   }
   if (doc.uncertainty) {
     const auto& u = *doc.uncertainty;

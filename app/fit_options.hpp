@@ -12,8 +12,10 @@ namespace probecal::app {
 void AddFitOptions(QCommandLineParser& parser);
 Result<calibration::FitOptions> ReadFitOptions(const QCommandLineParser& parser);
 
-// The validation table of a fit, as `probecal fit` prints it.
-void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins);
+// The validation table of a fit, as `probecal fit` prints it (the probe by its library name
+// when it has one, with its serial).
+void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bins,
+                    std::string_view probe_name = {});
 
 // `probecal fit --probe NAME [--sweep ID...]`: fits the probe's stored sweeps (one speed per
 // nominal Mach) and stores the calibration as the probe's next version (when it passes --gate).

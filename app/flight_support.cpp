@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cli_support.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/output/wind_csv.hpp"
 #include "probecal/core/output/wind_netcdf.hpp"
@@ -73,7 +74,7 @@ flight::WindProvenance MakeProvenance(const flight::FlightConfig& config,
   prov.software_version = "probecal " PROBECAL_VERSION;
   prov.flight_id = config.flight_id;
   prov.platform_name = config.platform_name;
-  prov.history = arguments.join(QLatin1Char(' ')).toStdString();
+  prov.history = CommandLine(arguments);
   return prov;
 }
 

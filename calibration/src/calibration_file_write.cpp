@@ -166,7 +166,8 @@ std::string WriteCalibrationJson(const CalibrationDocument& d) {
   return doc.dump(1) + "\n";
 }
 
-std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_path) {
+std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_path,
+                           std::string_view probe_name) {
   std::array<int, kSurfaceOutputCount> top{};
   for (const auto& s : fit.calibration.speeds) {
     const auto o = s.Orders();
@@ -174,7 +175,9 @@ std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_pa
   }
   json speeds = json::array();
   for (const auto& r : fit.speeds) speeds.push_back(report_json::SpeedReportToJson(r));
-  json j = {{"probe", fit.calibration.probe.serial},
+  const std::string& serial = fit.calibration.probe.serial;
+  json j = {{"probe", probe_name.empty() ? serial : std::string(probe_name)},
+            {"serial", serial},
             {"method", std::string(ToString(fit.calibration.speeds.front().method))},
             {"coefficients", std::string(ToString(fit.calibration.coefficients))},
             {"n_fit", fit.n_fit},

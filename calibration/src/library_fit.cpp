@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "probecal/calibration/sweep_fit_data.hpp"
 
@@ -18,6 +21,20 @@ void AppendPoints(CalibrationPoints& to, const CalibrationPoints& from) {
   cat(to.total_pressure, from.total_pressure), cat(to.static_pressure, from.static_pressure);
   cat(to.reference_abs, from.reference_abs), cat(to.temperature_k, from.temperature_k);
   cat(to.relative_humidity, from.relative_humidity), cat(to.source_line, from.source_line);
+}
+
+// The nominal Mach an imported file states (its conditions' "pcf.mach_nominal"); empty for rig
+// sweeps (their points' mean Mach is their nominal) and for sweeps stored without one.
+std::optional<double> StatedMachNominal(const SweepRecord& sweep) {
+  const auto j = nlohmann::json::parse(sweep.conditions_json, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  const auto pcf = j.find("pcf");
+  if (pcf == j.end() || !pcf->is_object()) return std::nullopt;
+  const auto m = pcf->find("mach_nominal");
+  if (m == pcf->end() || !m->is_number()) return std::nullopt;
+  const double v = m->get<double>();
+  if (!std::isfinite(v) || !(v > 0.0)) return std::nullopt;
+  return v;
 }
 
 }  // namespace
@@ -61,6 +78,7 @@ Result<LibraryFitInput> GatherSweepsForFit(ProbeStore& store, std::string_view p
     SpeedData d = SpeedDataFromSweep(*points, in.description.ports,
                                      "sweep " + std::to_string(s.id) + " (" + s.source + ")",
                                      &skipped, &scatter);
+    if (const auto stated = StatedMachNominal(s)) d.mach_nominal = *stated;
     if (skipped > 0) {
       in.notes.push_back("sweep " + std::to_string(s.id) + ": " + std::to_string(skipped) +
                          " points without complete pressures skipped");

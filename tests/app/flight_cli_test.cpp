@@ -23,7 +23,7 @@ TEST_F(Cli, SimulatedFlightProcessesToNetcdfWithTheCfNames) {
                       "' --biases none --duration 120 -o '" + Path("f") + "'");
   ASSERT_EQ(sim.code, 0) << sim.err;
   auto run = Probecal("flight process --config '" + Path("f/flight.json") + "' -o '" +
-                      Path("wind.nc") + "' --csv '" + Path("wind.csv") + "' --json");
+                      Path("wind.nc") + "' --csv '" + Path("wind x.csv") + "' --json");
   ASSERT_EQ(run.code, 0) << run.err;
   const auto report = nlohmann::json::parse(run.out);
   ASSERT_EQ(report["offsets"].size(), 3u);
@@ -33,7 +33,7 @@ TEST_F(Cli, SimulatedFlightProcessesToNetcdfWithTheCfNames) {
   EXPECT_TRUE(report["timings_s"].contains("total"));
   ASSERT_TRUE(report.contains("truth"));
   EXPECT_LT(report["truth"]["upward"]["rmse"].get<double>(), 0.1);
-  EXPECT_TRUE(fs::exists(Path("wind.csv")));
+  EXPECT_TRUE(fs::exists(Path("wind x.csv")));
 
   if (std::system("ncdump -h /dev/null >/dev/null 2>&1") == 127) GTEST_SKIP() << "no ncdump";
   const std::string header = Path("header.txt");
@@ -48,6 +48,12 @@ TEST_F(Cli, SimulatedFlightProcessesToNetcdfWithTheCfNames) {
         ":probe_name = ", ":calibration_version = ", ":software_version = \"probecal"}) {
     EXPECT_NE(cdl.find(needle), std::string::npos) << needle;
   }
+  // Issue 20: `history` is the whole command line as run (program and command included), each
+  // word quoted as a shell reads it back (ncdump writes a quote as \').
+  const std::string history = ":history = \"probecal flight process --config " +
+                              Path("f/flight.json") + " -o " + Path("wind.nc") + " --csv \\'" +
+                              Path("wind x.csv") + "\\' --json\"";
+  EXPECT_NE(cdl.find(history), std::string::npos) << history << "\n" << cdl.substr(0, 4000);
 }
 
 // Issue 6 as a user runs it: flight correct on a simulated orbit with paper 000's biases prints

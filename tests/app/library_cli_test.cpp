@@ -90,6 +90,42 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   }
 }
 
+// Issue 20: the nominal Mach of imported files survives import -> fit -> export (the stored
+// document the calibration report renders), so two imported speeds stay two speeds (they were
+// merged into one of "Mach 0.157", q off by 0.9 %); `fit --json` names the probe by its name,
+// with its serial; the table names each speed's sweep and file without a stray parenthesis.
+TEST_F(Cli, Issue20NominalMachSurvivesImportFitExport) {
+  const std::string db = " --db '" + Path("lib.db") + "'";
+  ASSERT_EQ(Probecal("probe add Kirk --serial 16328-3" + db).code, 0);
+  ASSERT_EQ(Probecal("import pcf '" + kData + "16328-3/16328-3_M100.csv' '" + kData +
+                     "16328-3/16328-3_M200.csv' --probe Kirk" + db)
+                .code,
+            0);
+  const CommandResult table = Probecal("fit --probe Kirk" + db);
+  ASSERT_EQ(table.code, 0) << table.err;
+  EXPECT_NE(table.out.find("probe Kirk (serial 16328-3)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("sweep 1 (16328-3_M100.csv) "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("sweep 2 (16328-3_M200.csv) "), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find(".csv)  "), table.out.find(".csv) ")) << table.out;
+  const CommandResult fit = Probecal("fit --probe Kirk --json" + db);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const auto summary = nlohmann::json::parse(fit.out);
+  EXPECT_EQ(summary["probe"], "Kirk");
+  EXPECT_EQ(summary["serial"], "16328-3");
+  ASSERT_EQ(summary["speeds"].size(), 2U);
+  EXPECT_DOUBLE_EQ(summary["speeds"][0]["mach_nominal"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(summary["speeds"][1]["mach_nominal"].get<double>(), 0.2);
+  EXPECT_LT(summary["validation"]["q_rel"]["rmse"].get<double>(), 0.003);
+  ASSERT_EQ(Probecal("export --probe Kirk --version 2 -o '" + Path("kirk.json") + "'" + db).code,
+            0);
+  const auto doc = nlohmann::json::parse(probecal::ReadFileBytes(Path("kirk.json")).value());
+  ASSERT_EQ(doc["speeds"].size(), 2U);
+  EXPECT_DOUBLE_EQ(doc["speeds"][0]["conditions"]["mach_nominal"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(doc["speeds"][1]["conditions"]["mach_nominal"].get<double>(), 0.2);
+  EXPECT_NEAR(doc["speeds"][0]["conditions"]["mach"].get<double>(), 0.099, 0.002);
+  EXPECT_NEAR(doc["speeds"][1]["conditions"]["mach"].get<double>(), 0.198, 0.002);
+}
+
 // The frequency response of a probe's pressure chain is stored with the probe.
 TEST_F(Cli, StepResponseIsStoredWithTheProbe) {
   const std::string db = " --db '" + Path("lib.db") + "'";

@@ -26,10 +26,12 @@
 #include "probecal/calibration/synthetic_flight_files.hpp"
 #include "probecal/core/sim/synthetic_flight.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
+#include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/fit_panel.hpp"
 #include "probecal/ui/flight_panel.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/main_window.hpp"
+#include "probecal/ui/plot_view.hpp"
 #include "probecal/ui/probe_library_panel.hpp"
 #include "probecal/ui/rig_controller.hpp"
 #include "probecal/ui/rig_panel.hpp"
@@ -411,6 +413,54 @@ class WorkstationTest : public QObject {
     QVERIFY(!w.rig()->isOpen());
     QVERIFY2(w.rigPanel()->lastError().contains(QStringLiteral("broken-rig.json")),
              qPrintable(w.rigPanel()->lastError()));
+  }
+
+  // Issue 20: the measured grid's legend names only the kinds of point it shows (no empty
+  // "drift re-visits" entry on a sweep without references).
+  void Issue20GridLegendHasNoEmptyEntries() {
+    ui::PlotView plot;
+    plot.resize(640, 400);
+    std::vector<calibration::SweepPoint> points(3);
+    points[0].kind = calibration::PointKind::kGrid;
+    points[1].kind = calibration::PointKind::kValidation;
+    points[2].kind = calibration::PointKind::kGrid;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      points[k].alpha_deg = static_cast<double>(k);
+      points[k].beta_deg = -static_cast<double>(k);
+    }
+    const auto names = [&plot] {
+      QStringList n;
+      for (int i = 0; i < plot.legend->itemCount(); ++i) {
+        auto* item = qobject_cast<QCPPlottableLegendItem*>(plot.legend->item(i));
+        if (item != nullptr) n << item->plottable()->name();
+      }
+      return n;
+    };
+    ui::DrawMeasuredGrid(&plot, points);
+    QCOMPARE(names(), (QStringList{QStringLiteral("grid (fitted)"),
+                                   QStringLiteral("validation (held out)")}));
+    points.push_back(points[0]);
+    points.back().kind = calibration::PointKind::kReference;
+    ui::DrawMeasuredGrid(&plot, points);
+    QCOMPARE(names().size(), 3);
+    QVERIFY(names().contains(QStringLiteral("drift re-visits")));
+  }
+
+  // Issue 20: the Fit panel starts on a probe of the library (it started empty while the Sweep
+  // panel preselected Kirk).
+  void Issue20FitPanelStartsOnALibraryProbe() {
+    const QString db = dir_.filePath(QStringLiteral("probes.db"));
+    {
+      auto store = calibration::ProbeStore::Open(db.toStdString());
+      QVERIFY(store.has_value());
+      calibration::ProbeRecord spock;
+      spock.name = "Spock";
+      QVERIFY(store->AddProbe(spock).has_value());
+    }
+    ui::MainWindow w(db);
+    const auto* box = w.fitPanel()->findChild<QComboBox*>(QStringLiteral("fit_probe"));
+    QVERIFY(box != nullptr);
+    QCOMPARE(box->currentText(), QStringLiteral("Spock"));
   }
 
   // Every plot exports PNG and PDF.

@@ -81,6 +81,10 @@ void DrawMeasuredGrid(PlotView* plot, const std::vector<calibration::SweepPoint>
                                                     : grid;
     g->addData(p.beta_deg, p.alpha_deg);
   }
+  // A kind with no points has no legend entry (issue 20: an empty "drift re-visits").
+  for (QCPGraph* g : {grid, validation, reference}) {
+    if (g->dataCount() == 0) g->removeFromLegend();
+  }
   plot->xAxis->setLabel(QObject::tr("beta (deg)"));
   plot->yAxis->setLabel(QObject::tr("alpha (deg)"));
   plot->legend->setVisible(true);

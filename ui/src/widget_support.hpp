@@ -13,8 +13,9 @@ inline QString ErrorHtml(const QString& message) {
   return QStringLiteral("<span style='color:#c00000'>%1</span>").arg(message.toHtmlEscaped());
 }
 
-// Fills an editable probe combo box with the library's probes, keeping the text typed (or
-// `fallback` when there was none). The error names the library.
+// Fills an editable probe combo box with the library's probes, keeping the text typed (or, when
+// there was none, `fallback`, or with no fallback the library's first probe: issue 20, the Fit
+// panel started empty). The error names the library.
 inline Status FillProbeNames(QComboBox* box, const QString& store_path, const QString& fallback) {
   auto store = calibration::ProbeStore::Open(store_path.toStdString());
   if (!store) return std::unexpected(store.error());
@@ -23,7 +24,8 @@ inline Status FillProbeNames(QComboBox* box, const QString& store_path, const QS
   if (auto probes = store->ListProbes()) {
     for (const auto& p : *probes) box->addItem(QString::fromStdString(p.name));
   }
-  box->setCurrentText(current.isEmpty() ? fallback : current);
+  const QString first = box->count() > 0 ? box->itemText(0) : QString();
+  box->setCurrentText(!current.isEmpty() ? current : !fallback.isEmpty() ? fallback : first);
   return {};
 }
 

@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
+#include <cmath>
 
+#include "probecal/core/atmosphere.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/flow_angles.hpp"
 #include "probecal/core/json_reader.hpp"
@@ -52,6 +54,10 @@ SweepPoint PointFromRow(const PcfPoint& row, int index, PointKind kind) {
   p.tunnel.dynamic_pa = row.total_pa;
   p.tunnel.static_abs_pa = row.static_abs_pa;
   p.tunnel.temperature_k = row.temperature_k;
+  // The point's own Mach (Pt - Ps over the free-jet Ps): the library groups sweeps by it.
+  if (std::isfinite(row.total_pa) && row.static_abs_pa > 0.0) {
+    p.tunnel.mach = atmosphere::MachFromDynamicPressure(row.total_pa, row.static_abs_pa);
+  }
   return p;
 }
 

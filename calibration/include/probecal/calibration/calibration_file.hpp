@@ -50,8 +50,10 @@ std::string WriteCalibrationJson(const CalibrationDocument& document);
 Result<CalibrationDocument> ParseCalibrationJson(std::string_view bytes, std::string_view source);
 Result<CalibrationDocument> ReadCalibrationFile(const std::filesystem::path& path);
 
-// The `probecal fit --json` summary: n_fit, n_validation, orders, validation (alpha_deg,
-// beta_deg, q_rel with rmse/max/p95/bias/n), per-speed reports, gate and warnings.
-std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_path);
+// The `probecal fit --json` summary: probe (its library name, else the serial), serial, n_fit,
+// n_validation, orders, validation (alpha_deg, beta_deg, q_rel with rmse/max/p95/bias/n),
+// per-speed reports, gate and warnings.
+std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_path,
+                           std::string_view probe_name = {});
 
 }  // namespace probecal::calibration
