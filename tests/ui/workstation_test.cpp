@@ -21,6 +21,9 @@
 #include "probecal/core/file_io.hpp"
 
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/calibration_points.hpp"
+#include "probecal/calibration/fit.hpp"
+#include "probecal/calibration/pcf_reader.hpp"
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/calibration/sweep_plan.hpp"
 #include "probecal/calibration/synthetic_flight_files.hpp"
@@ -461,6 +464,52 @@ class WorkstationTest : public QObject {
     const auto* box = w.fitPanel()->findChild<QComboBox*>(QStringLiteral("fit_probe"));
     QVERIFY(box != nullptr);
     QCOMPARE(box->currentText(), QStringLiteral("Spock"));
+  }
+
+  // Issue 20: a fitted surface's map is empty outside the calibrated region, corners included
+  // (a polynomial folding back into the cone there drew specks), and the validation error map
+  // shows its outer bins whole (the axes ended at their centres).
+  void Issue20SurfaceMaskAndWholeErrorBins() {
+    auto pcf = calibration::ReadPcfFile(PROBECAL_SOURCE_DIR
+                                        "/tests/data/calibration/aeroprobe-nasa-16328/16328-3/"
+                                        "16328-3_M100.csv");
+    QVERIFY(pcf.has_value());
+    const ProbeDescription probe = calibration::ProbeFromPcf(*pcf);
+    auto fit = calibration::FitProbeCalibration(
+        probe, {calibration::SpeedDataFromPcf(*pcf, probe.ports)}, calibration::FitOptions{});
+    QVERIFY(fit.has_value());
+    ui::PlotView plot;
+    plot.resize(500, 500);
+    QVERIFY(ui::DrawCoefficientSurface(&plot, fit->calibration.speeds.front(),
+                                       SurfaceOutput::kAlpha, QStringLiteral("alpha")));
+    auto* map = qobject_cast<QCPColorMap*>(plot.plottable(0));
+    QVERIFY(map != nullptr);
+    const int n = map->data()->keySize();
+    int corner_cells = 0;
+    for (int ci : {0, n - 6}) {
+      for (int cj : {0, n - 6}) {
+        for (int i = ci; i < ci + 6; ++i) {
+          for (int j = cj; j < cj + 6; ++j) corner_cells += std::isfinite(map->data()->cell(i, j));
+        }
+      }
+    }
+    QCOMPARE(corner_cells, 0);
+    QVERIFY(std::isfinite(map->data()->cell(n / 2, n / 2)));
+
+    ValidationReport report;
+    report.bin_width_deg = 5.0;
+    for (double a : {-20.0, -15.0, 10.0, 15.0}) {
+      AngleBinStats bin;
+      bin.alpha_lo_deg = a, bin.alpha_hi_deg = a + 5.0;
+      bin.beta_lo_deg = -a / 2.0 - 5.0, bin.beta_hi_deg = -a / 2.0;
+      bin.alpha_deg.rmse = bin.beta_deg.rmse = 0.01 + 1e-3 * a;
+      report.bins.push_back(bin);
+    }
+    ui::DrawErrorMap(&plot, report, true, QStringLiteral("alpha RMSE"));
+    QCOMPARE(plot.yAxis->range().lower, -20.0);
+    QCOMPARE(plot.yAxis->range().upper, 20.0);
+    QCOMPARE(plot.xAxis->range().lower, -12.5);
+    QCOMPARE(plot.xAxis->range().upper, 10.0);
   }
 
   // Every plot exports PNG and PDF.

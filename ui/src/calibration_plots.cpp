@@ -24,16 +24,27 @@ void Reset(PlotView* plot) {
   }
 }
 
-QCPColorMap* NewColorMap(PlotView* plot, const QString& title,
-                         QCPColorGradient::GradientPreset preset = QCPColorGradient::gpJet) {
+// Viridis (van der Walt & Smith, matplotlib's default; CC0), perceptually uniform and readable in
+// grey and by colour-blind readers, at nine stops: every colour map of the plots and reports uses
+// it (issue 20: a rainbow "jet" put false edges into smooth surfaces).
+QCPColorGradient Viridis() {
+  QCPColorGradient g;
+  g.setColorInterpolation(QCPColorGradient::ciRGB);
+  const char* stops[] = {"#440154", "#472c7a", "#3b528b", "#2c728e", "#21918c",
+                         "#28ae80", "#5ec962", "#addc30", "#fde725"};
+  for (int k = 0; k < 9; ++k) g.setColorStopAt(k / 8.0, QColor(QLatin1String(stops[k])));
+  g.setNanHandling(QCPColorGradient::nhTransparent);
+  return g;
+}
+
+QCPColorMap* NewColorMap(PlotView* plot, const QString& title) {
   auto* map = new QCPColorMap(plot->xAxis, plot->yAxis);
-  QCPColorGradient gradient(preset);
-  gradient.setNanHandling(QCPColorGradient::nhTransparent);
+  const QCPColorGradient gradient = Viridis();
   map->setGradient(gradient);
   map->setInterpolate(false);
   auto* scale = new QCPColorScale(plot);
   plot->plotLayout()->addElement(0, 1, scale);
-  scale->setLabel(title);
+  scale->setLabel(title + QObject::tr(" (viridis)"));
   map->setColorScale(scale);
   scale->setGradient(gradient);  // the scale's gradient is the one drawn
   return map;
@@ -126,14 +137,27 @@ bool DrawCoefficientSurface(PlotView* plot, const SpeedCalibration& speed, Surfa
   const double y0 = s.centre[1] - s.half_range[1], y1 = s.centre[1] + s.half_range[1];
   map->data()->setSize(kCells, kCells);
   map->data()->setRange(QCPRange(x0, x1), QCPRange(y0, y1));
+  // A cell is calibrated where the surfaces put it inside the calibrated cone, and so is every
+  // point on the straight line to it from the centre of the fitted range: the calibrated region
+  // is star-shaped about zero flow angle, and a polynomial folding back into the cone in a
+  // corner of the range is extrapolation (issue 20: specks in the corners).
+  const auto within_cone = [&](double cx, double cy) {
+    const FlowAngles f{units::DegToRad(alpha.Evaluate(cx, cy)),
+                       units::DegToRad(beta.Evaluate(cx, cy))};
+    const double cone = units::RadToDeg(ConeRollFromFlowAngles(f).cone_rad);
+    return std::isfinite(cone) && cone <= speed.max_cone_deg + 1.0;
+  };
+  constexpr int kRaySteps = 24;
   for (int i = 0; i < kCells; ++i) {
     for (int j = 0; j < kCells; ++j) {
       double cx = 0.0, cy = 0.0;
       map->data()->cellToCoord(i, j, &cx, &cy);
-      const FlowAngles f{units::DegToRad(alpha.Evaluate(cx, cy)),
-                         units::DegToRad(beta.Evaluate(cx, cy))};
-      const double cone = units::RadToDeg(ConeRollFromFlowAngles(f).cone_rad);
-      const bool inside = std::isfinite(cone) && cone <= speed.max_cone_deg + 1.0;
+      bool inside = within_cone(cx, cy);
+      for (int k = 1; k < kRaySteps && inside; ++k) {
+        const double f = static_cast<double>(k) / kRaySteps;
+        inside =
+            within_cone(s.centre[0] + f * (cx - s.centre[0]), s.centre[1] + f * (cy - s.centre[1]));
+      }
       map->data()->setCell(i, j, inside ? surface.Evaluate(cx, cy) : kNaN);
     }
   }
@@ -176,14 +200,16 @@ void DrawErrorMap(PlotView* plot, const ValidationReport& report, bool alpha,
     }
   }
   SetFiniteDataRange(map, false);
-  plot->rescaleAxes();
+  // Whole bins: the axes span the outer bins' edges, not their centres (issue 20).
+  plot->xAxis->setRange(b0, b1);
+  plot->yAxis->setRange(a0, a1);
   plot->replot();
 }
 
 void DrawVersionDifference(PlotView* plot, const calibration::CompareReport& r,
                            const QString& title) {
   Reset(plot);
-  auto* map = NewColorMap(plot, title, QCPColorGradient::gpPolar);
+  auto* map = NewColorMap(plot, title);
   map->data()->setSize(r.grid, r.grid);
   map->data()->setRange(QCPRange(r.cp_yaw_range[0], r.cp_yaw_range[1]),
                         QCPRange(r.cp_pitch_range[0], r.cp_pitch_range[1]));
