@@ -4,6 +4,7 @@
 # into PDF pages headless (QT_QPA_PLATFORM=offscreen).
 add_library(probecal_ui
   src/plot_view.cpp
+  src/legend_placement.cpp
   src/live_trace_plot.cpp
   src/rig_controller.cpp
   src/rig_panel.cpp
@@ -22,6 +23,7 @@ add_library(probecal_ui
   src/main_window.cpp
   src/termination_signals.cpp
   include/probecal/ui/plot_view.hpp
+  include/probecal/ui/legend_placement.hpp
   include/probecal/ui/live_trace_plot.hpp
   include/probecal/ui/rig_controller.hpp
   include/probecal/ui/rig_panel.hpp

@@ -32,6 +32,7 @@
 #include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/fit_panel.hpp"
 #include "probecal/ui/flight_panel.hpp"
+#include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/plot_view.hpp"
@@ -510,6 +511,46 @@ class WorkstationTest : public QObject {
     QCOMPARE(plot.yAxis->range().upper, 20.0);
     QCOMPARE(plot.xAxis->range().lower, -12.5);
     QCOMPARE(plot.xAxis->range().upper, 10.0);
+  }
+
+  // Issue 20: legends cover no data, on the measured grid (a disc of points with the legend
+  // wider than its empty corners) and on traces that fill the whole axis rect, at a report's
+  // plot size and at another.
+  void Issue20LegendsCoverNoData() {
+    std::vector<calibration::SweepPoint> points;
+    for (int a = -20; a <= 20; a += 2) {
+      for (int b = -20; b <= 20; b += 2) {
+        if (a * a + b * b > 400) continue;
+        calibration::SweepPoint p;
+        p.kind =
+            (a + b) % 8 == 0 ? calibration::PointKind::kValidation : calibration::PointKind::kGrid;
+        p.alpha_deg = a, p.beta_deg = b;
+        points.push_back(p);
+      }
+    }
+    for (const QSize size : {QSize(330, 280), QSize(640, 300)}) {
+      ui::PlotView grid;
+      ui::DrawMeasuredGrid(&grid, points);
+      ui::PlaceLegendClear(&grid, size);
+      QCOMPARE(ui::PointsUnderLegend(&grid, size), 0);
+      QVERIFY(grid.yAxis->range().contains(20.0) && grid.yAxis->range().contains(-20.0));
+
+      ui::PlotView trace;
+      for (int g = 0; g < 2; ++g) {
+        QCPGraph* line = trace.addGraph();
+        line->setName(g == 0 ? QStringLiteral("INS ground speed") : QStringLiteral("airspeed"));
+        for (int i = 0; i <= 2000; ++i) {
+          line->addData(0.1 * i, 18.0 + 3.0 * std::sin(0.01 * i + g));
+        }
+      }
+      trace.legend->setVisible(true);
+      trace.rescaleAxes();
+      QVERIFY(ui::PointsUnderLegend(&trace, size) > 0);  // where QCustomPlot puts it
+      ui::PlaceLegendClear(&trace, size);
+      QCOMPARE(ui::PointsUnderLegend(&trace, size), 0);
+      ui::PlaceLegendClear(&trace, size);  // again: the room is not made twice
+      QVERIFY(trace.yAxis->range().upper < 21.0 + 0.6 * 6.0);
+    }
   }
 
   // Every plot exports PNG and PDF.

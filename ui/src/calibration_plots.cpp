@@ -7,6 +7,7 @@
 #include "probecal/core/coefficients.hpp"
 #include "probecal/core/flow_angles.hpp"
 #include "probecal/core/units.hpp"
+#include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/plot_view.hpp"
 
 namespace probecal::ui {
@@ -102,6 +103,7 @@ void DrawMeasuredGrid(PlotView* plot, const std::vector<calibration::SweepPoint>
   plot->rescaleAxes();
   plot->xAxis->scaleRange(1.1);
   plot->yAxis->scaleRange(1.1);
+  PlaceLegendClear(plot);
   plot->replot();
 }
 
@@ -120,6 +122,8 @@ void DrawSpider(PlotView* plot, const std::vector<calibration::SweepPoint>& poin
   plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
   plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
   plot->rescaleAxes();
+  plot->xAxis->scaleRange(1.08);  // no point on the frame
+  plot->yAxis->scaleRange(1.08);
   plot->replot();
 }
 

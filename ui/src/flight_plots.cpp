@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/plot_view.hpp"
 
 namespace probecal::ui {
@@ -38,6 +39,7 @@ void Finish(PlotView* plot, const QString& x, const QString& y) {
   plot->yAxis->setLabel(y);
   plot->legend->setVisible(true);
   plot->rescaleAxes();
+  PlaceLegendClear(plot);
   plot->replot();
 }
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 
+#include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/plot_view.hpp"
 
 namespace probecal::ui {
@@ -109,6 +110,7 @@ void ReportWriter::plots(std::vector<std::unique_ptr<PlotView>> row, int height)
   for (int i = 0; i < n; ++i) {
     PlotView* plot = row[static_cast<std::size_t>(i)].get();
     plot->resize(w, height);
+    PlaceLegendClear(plot, QSize(w, height));  // at the size it is drawn at
     const int x = kMargin + i * (w + gap);
     pages_.back().push_back([plot, x, y, w, height](QCPPainter& p) {
       p.save();
