@@ -64,38 +64,100 @@ void ReportWriter::paragraph(const QString& text) {
   y_ += h + 6;
 }
 
+namespace {
+
+// Column widths from the contents (issue 20: headers and cells were elided): each column gets
+// its natural width (widest header or cell, padded); room left over goes to the columns in the
+// proportions `weights` gives; where the natural widths do not fit, the widest columns are
+// capped at a common width (water-filling) and their text wraps.
+std::vector<int> ColumnWidths(const QList<QStringList>& rows, int columns,
+                              const std::vector<double>& weights) {
+  constexpr int kPad = 8;
+  const QFontMetrics body(Font(8)), bold(Font(8, true));
+  std::vector<int> natural(static_cast<std::size_t>(columns), 2 * kPad);
+  for (int r = 0; r < rows.size(); ++r) {
+    const QFontMetrics& m = r == 0 ? bold : body;
+    for (int c = 0; c < rows[r].size() && c < columns; ++c) {
+      auto& w = natural[static_cast<std::size_t>(c)];
+      w = std::max(w, m.horizontalAdvance(rows[r][c]) + kPad);
+    }
+  }
+  std::vector<int> width = natural;
+  int total = 0;
+  for (int w : natural) total += w;
+  if (total <= kContentWidth) {
+    const bool weighted = weights.size() == static_cast<std::size_t>(columns);
+    double sum = 0.0;
+    for (int c = 0; c < columns; ++c) sum += weighted ? weights[c] : 1.0;
+    int given = 0;
+    for (int c = 0; c < columns; ++c) {
+      const double f = (weighted ? weights[c] : 1.0) / sum;
+      width[c] += static_cast<int>(f * (kContentWidth - total));
+      given += width[c];
+    }
+    width.back() += kContentWidth - given;
+    return width;
+  }
+  // The cap that makes sum(min(natural, cap)) the content width.
+  std::vector<int> sorted = natural;
+  std::sort(sorted.begin(), sorted.end());
+  int below = 0, cap = kContentWidth;
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    const int rest = static_cast<int>(sorted.size() - k);
+    const int c = (kContentWidth - below) / rest;
+    if (c <= sorted[k]) {
+      cap = c;
+      break;
+    }
+    below += sorted[k];
+  }
+  for (int& w : width) w = std::min(w, std::max(cap, 3 * kPad));
+  return width;
+}
+
+}  // namespace
+
 void ReportWriter::table(const QList<QStringList>& rows, const std::vector<double>& widths) {
   if (rows.isEmpty()) return;
   constexpr int kRow = 17;
   int columns = 0;
   for (const auto& r : rows) columns = std::max(columns, static_cast<int>(r.size()));
+  const std::vector<int> w = ColumnWidths(rows, columns, widths);
   std::vector<int> x(static_cast<std::size_t>(columns) + 1, kMargin);
-  for (int c = 0; c < columns; ++c) {
-    const double f = widths.size() == static_cast<std::size_t>(columns) ? widths[c] : 1.0 / columns;
-    x[c + 1] = x[c] + static_cast<int>(f * kContentWidth);
-  }
+  for (int c = 0; c < columns; ++c) x[c + 1] = x[c] + w[static_cast<std::size_t>(c)];
   for (int r = 0; r < rows.size(); ++r) {
-    Reserve(kRow + (r == 0 ? 4 : 0));
-    const int y = y_;
     const QStringList row = rows[r];
     const bool header = r == 0;
-    pages_.back().push_back([row, y, x, header](QCPPainter& p) {
-      const QFont font = Font(8, header);
-      const QFontMetrics metrics(font);
-      p.setFont(font);
+    // A row as tall as its tallest wrapped cell.
+    const QFontMetrics metrics(Font(8, header));
+    int height = kRow;
+    std::vector<bool> wraps(static_cast<std::size_t>(columns), false);
+    for (int c = 0; c < row.size() && c < columns; ++c) {
+      wraps[static_cast<std::size_t>(c)] = metrics.horizontalAdvance(row[c]) > x[c + 1] - x[c] - 6;
+      const QRect box =
+          metrics.boundingRect(QRect(0, 0, x[c + 1] - x[c] - 6, 10000), Qt::TextWordWrap, row[c]);
+      height = std::max(height, box.height() + 4);
+    }
+    Reserve(height + (header ? 4 : 0));
+    const int y = y_;
+    pages_.back().push_back([row, y, x, header, height, wraps](QCPPainter& p) {
+      p.setFont(Font(8, header));
       p.setPen(Qt::black);
-      if (header)
-        p.fillRect(QRect(x.front(), y, x.back() - x.front(), kRow), QColor(230, 230, 230));
+      if (header) {
+        p.fillRect(QRect(x.front(), y, x.back() - x.front(), height), QColor(230, 230, 230));
+      }
       for (int c = 0; c < row.size() && c + 1 < static_cast<int>(x.size()); ++c) {
         const int width = x[c + 1] - x[c] - 6;
-        p.drawText(QRect(x[c] + 3, y, width, kRow),
-                   (c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter,
-                   metrics.elidedText(row[c], Qt::ElideMiddle, width));
+        // (Numbers right-aligned; the first column and text that wraps read from the left.)
+        const bool left = c == 0 || wraps[static_cast<std::size_t>(c)];
+        p.drawText(QRect(x[c] + 3, y, width, height),
+                   (left ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter | Qt::TextWordWrap,
+                   row[c]);
       }
       p.setPen(QPen(QColor(180, 180, 180), 0.5));
-      p.drawLine(QLineF(x.front(), y + kRow, x.back(), y + kRow));
+      p.drawLine(QLineF(x.front(), y + height, x.back(), y + height));
     });
-    y_ += kRow;
+    y_ += height;
   }
   y_ += 10;
 }

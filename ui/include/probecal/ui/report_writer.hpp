@@ -33,7 +33,9 @@ class ReportWriter {
 
   void heading(const QString& text);
   void paragraph(const QString& text);
-  // First row: the header. Columns share the width equally unless `widths` (fractions) is given.
+  // First row: the header. Each column is as wide as its widest text; the room left over is
+  // shared in the proportions `widths` gives (equally without it); where the texts do not fit,
+  // the widest columns wrap. Nothing is elided.
   void table(const QList<QStringList>& rows, const std::vector<double>& widths = {});
   // The plots of one row, side by side, `height` tall; the writer keeps them alive.
   void plots(std::vector<std::unique_ptr<PlotView>> row, int height);
