@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
                  "scenario,seed,lag_s,ins_gps,noise,biases,ok,probe_err_ms,probe_max_ms,"
                  "probe_sigma_ms,tau_s,tau_sigma_s,ins_err_ms,ins_sigma_ms,utc_err_ms,"
                  "utc_sigma_ms,rmse_e,rmse_n,rmse_u,warnings,arsp_err_ms,arsp_sigma_ms,arsp_used,"
-                 "triangle_err_ms,triangle_sigma_ms,triangle_used");
+                 "triangle_err_ms,triangle_sigma_ms,triangle_used,ins_max_ms");
     if (correct) {
       std::fprintf(f, ",change_rms,corr_rmse_e,corr_rmse_n,corr_rmse_u,correction_s");
       for (const char* n : kNames) {
@@ -239,6 +239,7 @@ int main(int argc, char** argv) {
         std::fprintf(f, ",%.4f,%.4f,%d", 1e3 * r.probe_estimates[k].error_s,
                      1e3 * r.probe_estimates[k].uncertainty_s, r.probe_estimate_used[k] ? 1 : 0);
       }
+      std::fprintf(f, ",%.4f", 1e3 * r.ins.max_error_s);
       if (correct) {
         std::fprintf(f, ",%.5f,%.5f,%.5f,%.5f,%.3f", r.correction_change_rms, r.corrected_rmse[0],
                      r.corrected_rmse[1], r.corrected_rmse[2], r.correction_s);

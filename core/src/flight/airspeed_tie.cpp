@@ -14,6 +14,7 @@
 #include <limits>
 #include <vector>
 
+#include "jackknife.hpp"
 #include "probecal/core/flight/clock_estimation.hpp"
 #include "probecal/core/minimize_scalar.hpp"
 #include "uniform_signal.hpp"
@@ -300,52 +301,25 @@ Result<AirspeedTieFit> FitAirspeedTie(double t0_s, double dt_s, std::span<const 
   }
   AirspeedTieFit out;
   const Eigen::Matrix2d cov = 2.0 * sigma2 * hess.inverse();
-  // A jackknife over eight groups of blocks, offset and drift refitted: the INS velocity's slow
+  // A jackknife over sixteen groups of blocks, offset and drift refitted: the INS velocity's slow
   // errors, gusts and a model that holds only roughly (straight legs give the wind triangle little
   // to separate the wind from the airspeed) show as the groups' disagreement, which the residuals'
   // lag-one correlation does not see.
   double jackknife = 0.0, jackknife_drift = 0.0;
   {
-    constexpr std::size_t kGroups = 8;
+    constexpr std::size_t kGroups = 16;
     const double half = std::max(0.02, 5.0 * std::sqrt(std::max(0.0, cov(0, 0))));
     std::vector<double> offsets, drifts;
     for (std::size_t k = 0; k < kGroups; ++k) {
       tie.Exclude(k * tie.size() / kGroups, (k + 1) * tie.size() / kGroups);
-      Trial trial{&tie, drift_ppm, drift_free};
-      std::vector<double> v{best};
-      std::vector<double> lo{best - half}, hi{best + half}, steps{0.002};
-      if (drift_free) {
-        v.push_back(drift_ppm);
-        lo.push_back(drift_ppm - 300.0);
-        hi.push_back(drift_ppm + 300.0);
-        steps.push_back(5.0);
-      }
-      try {
-        nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(v.size()));
-        opt.set_lower_bounds(lo);
-        opt.set_upper_bounds(hi);
-        opt.set_initial_step(steps);
-        opt.set_xtol_abs(drift_free ? std::vector<double>{1e-5, 0.05} : std::vector<double>{1e-5});
-        opt.set_maxeval(120);
-        opt.set_min_objective(Objective, &trial);
-        double f = 0.0;
-        opt.optimize(v, f);
-      } catch (const std::exception&) {
-        // Nelder-Mead's roundoff stop: v holds its best point.
-      }
-      offsets.push_back(v[0]);
-      drifts.push_back(drift_free ? v[1] : drift_ppm);
+      const auto [o, d] = detail::NewtonRefit([&](double a, double b) { return tie.Rss(a, b); },
+                                              best, drift_ppm, drift_free, half);
+      offsets.push_back(o);
+      drifts.push_back(d);
     }
     tie.Include();
-    const auto spread = [](const std::vector<double>& x) {
-      double mean = 0.0, ss = 0.0;
-      for (double v : x) mean += v;
-      mean /= static_cast<double>(x.size());
-      for (double v : x) ss += (v - mean) * (v - mean);
-      return std::sqrt(ss * (static_cast<double>(x.size()) - 1.0) / static_cast<double>(x.size()));
-    };
-    jackknife = spread(offsets);
-    jackknife_drift = spread(drifts);
+    jackknife = detail::JackknifeStandardError(offsets);
+    jackknife_drift = detail::JackknifeStandardError(drifts);
   }
   out.clock.offset_s = best;
   out.clock.drift_ppm = drift_ppm;

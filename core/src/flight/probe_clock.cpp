@@ -170,8 +170,17 @@ Result<ClockOffset> AlignProbe(const FlightConfig& config, const FlightStreams& 
         triangle = AtCentre({"wind triangle", k->clock.offset_s, k->clock.offset_sigma_s,
                              k->clock.drift_ppm, k->clock.drift_sigma_ppm, true},
                             k->clock.centre_s, c.centre_s);
-        // The offset ~ its ins part: the triangle ties the probe to the INS, whose own tie adds.
-        triangle->uncertainty_s = std::hypot(triangle->uncertainty_s, ins_clock.uncertainty_s);
+        // The triangle ties the probe to the INS, whose own tie adds: its offset's uncertainty at
+        // the probe's centre (drift included) and its drift's.
+        const double ins_at = ins_clock.ToStream(c.centre_s + triangle->offset_s);
+        const double ins_sigma = ins_clock.UncertaintyAt(ins_at);
+        triangle->uncertainty_s =
+            std::hypot(triangle->uncertainty_s, std::isfinite(ins_sigma) ? ins_sigma : 0.0);
+        if (std::isfinite(ins_clock.drift_uncertainty_ppm) &&
+            triangle->drift_uncertainty_ppm > 0.0) {
+          triangle->drift_uncertainty_ppm =
+              std::hypot(triangle->drift_uncertainty_ppm, ins_clock.drift_uncertainty_ppm);
+        }
         if (std::abs(triangle->offset_s - arsp.offset_s) > width * 0.98) triangle.reset();
       }
     }

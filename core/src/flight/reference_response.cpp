@@ -8,7 +8,8 @@
 // offset), then nested one-dimensional searches of the three. The offset's uncertainty is the
 // largest of: the covariance from the Jacobian of the residuals (inflated by their lag-one
 // autocorrelation), the spread of the tau profile's offsets weighted by their likelihood (near tau
-// = 0 a lag is a shift to first order), and a jackknife over eight blocks of records (slow errors).
+// = 0 a lag is a shift to first order), and a jackknife over sixteen blocks of records (slow
+// errors).
 #include <nlopt.hpp>
 
 #include <Eigen/Dense>
@@ -20,6 +21,7 @@
 #include <limits>
 #include <vector>
 
+#include "jackknife.hpp"
 #include "probecal/core/flight/clock_estimation.hpp"
 #include "reference_model.hpp"
 
@@ -310,10 +312,10 @@ Result<ReferenceResponseFit> FitReferenceResponse(
   // miss.
   double jackknife = 0.0;
   {
-    constexpr std::size_t kBlocks = 8;
+    constexpr std::size_t kBlocks = 16;
     std::vector<double> offsets;
-    // (At most about 6000 records per refit: a long flight's blocks say the same with half.)
-    problem.SetStride(problem.size() / 6000);
+    // (At most about 3000 records per refit: a long flight's blocks say the same with a part.)
+    problem.SetStride(problem.size() / 3000);
     for (std::size_t k = 0; k < kBlocks; ++k) {
       problem.Exclude(k * problem.size() / kBlocks, (k + 1) * problem.size() / kBlocks);
       Params p = best;
@@ -328,12 +330,7 @@ Result<ReferenceResponseFit> FitReferenceResponse(
     }
     problem.Include();
     problem.SetStride(1);
-    double mean = 0.0;
-    for (double v : offsets) mean += v;
-    mean /= static_cast<double>(offsets.size());
-    double ss = 0.0;
-    for (double v : offsets) ss += (v - mean) * (v - mean);
-    jackknife = std::sqrt(ss * (static_cast<double>(kBlocks) - 1.0) / static_cast<double>(kBlocks));
+    jackknife = detail::JackknifeStandardError(offsets);
   }
   out.clock.offset_sigma_s = std::max({out.clock.offset_sigma_s, spread, jackknife});
   if (!drift_free) out.clock.drift_sigma_ppm = 0.0;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "jackknife.hpp"
 #include "probecal/core/flight/clock_estimation.hpp"
 #include "probecal/core/minimize_scalar.hpp"
 #include "probecal/core/signal/resample.hpp"
@@ -227,30 +228,31 @@ Result<VelocityTieFit> FitVelocityTie(std::span<const double> ins_t, std::span<c
     cov = sigma2 * cod.pseudoInverse();
     if (std::abs(delta(0)) < 1e-7 && (!drift_free || std::abs(delta(1)) < 1e-4)) break;
   }
-  // A jackknife over eight groups of fixes: slow velocity errors show as their disagreement.
-  double jackknife = 0.0;
+  // A jackknife over sixteen groups of fixes, offset (and a free drift) refitted: slow velocity
+  // errors show as their disagreement, which the residuals' lag-one correlation does not see.
+  double jackknife = 0.0, jackknife_drift = 0.0;
   {
-    constexpr std::size_t kGroups = 8;
-    const double half = std::max(0.005, 5.0 * std::sqrt(std::max(0.0, cov(0, 0))));
-    std::vector<double> offsets;
+    constexpr std::size_t kGroups = 16;
+    const double reach = std::max(0.005, 5.0 * std::sqrt(std::max(0.0, cov(0, 0))));
+    std::vector<double> offsets, drifts;
     for (std::size_t k = 0; k < kGroups; ++k) {
       tie.Exclude(k * tie.size() / kGroups, (k + 1) * tie.size() / kGroups);
-      offsets.push_back(numeric::BrentMinimum([&](double d) { return tie.Cost(d, drift_ppm); },
-                                              offset - half, offset + half, 1e-6));
+      const auto [o, d] = detail::NewtonRefit([&](double a, double b) { return tie.Cost(a, b); },
+                                              offset, drift_ppm, drift_free, reach);
+      offsets.push_back(o);
+      drifts.push_back(d);
     }
     tie.Include();
-    double mean = 0.0, ss = 0.0;
-    for (double v : offsets) mean += v;
-    mean /= static_cast<double>(kGroups);
-    for (double v : offsets) ss += (v - mean) * (v - mean);
-    jackknife = std::sqrt(ss * (kGroups - 1.0) / kGroups);
+    jackknife = detail::JackknifeStandardError(offsets);
+    if (drift_free) jackknife_drift = detail::JackknifeStandardError(drifts);
   }
   VelocityTieFit out;
   out.clock.offset_s = offset;
   out.clock.drift_ppm = drift_ppm;
   out.clock.centre_s = tie.centre();
   out.clock.offset_sigma_s = std::max(std::sqrt(std::max(0.0, cov(0, 0))), jackknife);
-  out.clock.drift_sigma_ppm = drift_free ? std::sqrt(std::max(0.0, cov(1, 1))) : 0.0;
+  out.clock.drift_sigma_ppm =
+      drift_free ? std::max(std::sqrt(std::max(0.0, cov(1, 1))), jackknife_drift) : 0.0;
   const double cost = tie.Cost(offset, drift_ppm);
   out.clock.samples = tie.valid();
   out.residual_rms_mps =
