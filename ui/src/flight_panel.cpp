@@ -33,6 +33,7 @@ void Fill(QTableWidget* table, const QList<QStringList>& rows) {
       table->setItem(r - 1, c, new QTableWidgetItem(rows[r][c]));
     }
   }
+  WidenToContents(table);  // every column and header readable (issue 20)
 }
 
 QTableWidget* NewTable(QWidget* parent) {

@@ -105,7 +105,7 @@ ProbeLibraryPanel::ProbeLibraryPanel(QWidget* parent) : QWidget(parent) {
   middle->addWidget(message_);
   layout->addLayout(middle, 2);
   compare_plot_ = new PlotView(this);
-  layout->addWidget(compare_plot_, 2);
+  layout->addWidget(compare_plot_, 1);
 
   connect(probes_, &QTableWidget::itemSelectionChanged, this, &ProbeLibraryPanel::ShowVersions);
   connect(versions_, &QTableWidget::itemSelectionChanged, this, &ProbeLibraryPanel::ShowDetails);
@@ -169,6 +169,7 @@ void ProbeLibraryPanel::refresh() {
                             QString::number(versions ? versions->size() : 0), Str(p.created_utc)};
     for (int c = 0; c < cells.size(); ++c) probes_->setItem(row, c, new QTableWidgetItem(cells[c]));
   }
+  WidenToContents(probes_);
   if (!current.isEmpty()) selectProbe(current);
   if (probes_->currentRow() < 0 && probes_->rowCount() > 0) probes_->selectRow(0);
 }
@@ -226,6 +227,7 @@ void ProbeLibraryPanel::ShowVersions() {
     for (int c = 0; c < cells.size(); ++c)
       versions_->setItem(row, c, new QTableWidgetItem(cells[c]));
   }
+  WidenToContents(versions_);
   if (versions_->rowCount() > 0) versions_->selectRow(versions_->rowCount() - 1);
 }
 

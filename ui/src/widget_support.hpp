@@ -2,7 +2,10 @@
 #pragma once
 
 #include <QComboBox>
+#include <QHeaderView>
+#include <QScrollBar>
 #include <QString>
+#include <QTableWidget>
 
 #include "probecal/calibration/probe_store.hpp"
 
@@ -27,6 +30,16 @@ inline Status FillProbeNames(QComboBox* box, const QString& store_path, const QS
   const QString first = box->count() > 0 ? box->itemText(0) : QString();
   box->setCurrentText(!current.isEmpty() ? current : !fallback.isEmpty() ? fallback : first);
   return {};
+}
+
+// A table at least as wide as its columns (contents and headers) with a vertical scroll bar,
+// so that its layout gives it that width rather than a horizontal scroll bar and elided text
+// (issue 20: the library's "created" columns). Call after filling it.
+inline void WidenToContents(QTableWidget* table) {
+  table->resizeColumnsToContents();
+  const int width = table->horizontalHeader()->length() + table->verticalHeader()->width() +
+                    2 * table->frameWidth() + table->verticalScrollBar()->sizeHint().width() + 2;
+  table->setMinimumWidth(width);
 }
 
 }  // namespace probecal::ui
