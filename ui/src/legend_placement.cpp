@@ -13,11 +13,9 @@
 namespace probecal::ui {
 namespace {
 
-// Lays the plot out at `size` (the viewport a draw at that size would use).
-void LayOut(PlotView* plot, QSize size) {
-  if (size.isValid()) plot->setViewport(QRect(QPoint(0, 0), size));
-  plot->replot(QCustomPlot::rpQueuedRefresh);
-}
+// Lays the plot out at `size` (the viewport a draw at that size would use), without drawing: a
+// replot of a 20-minute flight's traces at each trial corner cost the report a second.
+void LayOut(PlotView* plot, QSize size) { plot->layOutAt(size); }
 
 // The legend's outer rectangle when placed in the axis rect's corner `alignment` at `size`.
 QRectF LegendRect(PlotView* plot, Qt::Alignment alignment, QSize size) {

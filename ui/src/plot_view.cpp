@@ -60,6 +60,11 @@ Status PlotView::exportTo(const QString& path, int width, int height) {
   return {};
 }
 
+void PlotView::layOutAt(QSize size) {
+  if (size.isValid()) setViewport(QRect(QPoint(0, 0), size));
+  updateLayout();
+}
+
 void PlotView::resetView() {
   rescaleAxes(true);
   replot();

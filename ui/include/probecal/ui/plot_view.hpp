@@ -26,6 +26,9 @@ class PlotView : public QCustomPlot {
   Status exportTo(const QString& path, int width = 0, int height = 0);
   // Rescales every axis to its data (the "reset view" of the menu).
   void resetView();
+  // Lays the plot out (axes, margins, legend) at `size` as a draw at that size would, without
+  // drawing (invalid: the current viewport), so that geometry can be read before the draw.
+  void layOutAt(QSize size);
 
  protected:
   void contextMenuEvent(QContextMenuEvent* event) override;
