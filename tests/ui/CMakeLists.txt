@@ -16,6 +16,8 @@ endfunction()
 # correctness side.
 probecal_add_qtest(probecal_ui_tests Ui.Workstation workstation_test.cpp
                    nlohmann_json::nlohmann_json)
+# Issue 20: the plots' geometry (legends, masks, bins) and their PNG/PDF export.
+probecal_add_qtest(probecal_plot_geometry_tests Ui.PlotGeometry plot_geometry_test.cpp)
 # Issue 23: the Rig panel at a real rig (configuration vs simulated, layout, move-to, e-stop on
 # VXM and GRBL, Ctrl+Q).
 probecal_add_qtest(probecal_rig_panel_tests Ui.RigPanel rig_panel_test.cpp)

@@ -1,6 +1,7 @@
 // The clock ties' jackknife (their slow-error uncertainty): each of G groups of samples left out
-// in turn, the clock refitted from the whole record's answer by NewtonRefit, and the standard
-// error sqrt((G - 1) / G * sum (x - mean)^2) of the G answers.
+// in turn, the clock refitted from the whole record's answer (by NewtonRefit in the INS and
+// wind-triangle ties), and the standard error sqrt((G - 1) / G * sum (x - mean)^2) of the G
+// answers.
 #pragma once
 
 #include <Eigen/Dense>
