@@ -1,6 +1,7 @@
 #include "probecal/calibration/flight_analysis.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "probecal/calibration/probe_store.hpp"
 
@@ -25,9 +26,8 @@ std::vector<double> FilledSpeed(const flight::WindSeries& w) {
   return s;
 }
 
-void Evidence(const flight::WindSeries& wind, const FlightAnalysisOptions& o, double rate_hz,
-              signal::Spectrum& spectrum, std::vector<bias::ProfileBin>& profile,
-              std::vector<std::string>& notes, const char* which) {
+void SpeedSpectrum(const flight::WindSeries& wind, const FlightAnalysisOptions& o, double rate_hz,
+                   signal::Spectrum& spectrum, std::vector<std::string>& notes, const char* which) {
   signal::WelchOptions welch;
   welch.segment_length = std::min<std::size_t>(o.spectrum_segment, wind.size() / 4);
   if (welch.segment_length >= 64) {
@@ -39,20 +39,79 @@ void Evidence(const flight::WindSeries& wind, const FlightAnalysisOptions& o, do
   } else {
     notes.push_back(std::string(which) + ": flight too short for a spectrum");
   }
-  auto p = bias::AltitudeProfile(wind, o.profile_bin_m);
-  if (p) {
-    profile = std::move(*p);
-  } else {
+}
+
+// The levels' wind as the profile plots show it; no levels (or a level's statistics failing)
+// leave the profile empty with a note.
+std::vector<profile::LevelWind> LevelWinds(const flight::WindSeries& wind, double rate_hz,
+                                           const std::vector<profile::Level>& levels,
+                                           std::vector<std::string>& notes, const char* which) {
+  std::vector<profile::LevelWind> out;
+  if (levels.empty()) return out;
+  auto p = profile::ComputeFlightProfile(wind, rate_hz, levels);
+  if (!p) {
     notes.push_back(std::string(which) + " profile: " + p.error().message);
+    return out;
   }
+  for (const auto& l : p->levels) out.push_back(profile::SummariseLevelWind(wind, l));
+  return out;
+}
+
+// The datum of the height axis and its label.
+void HeightAxis(const flight::FlightConfig& c, HeightDatum datum, FlightAnalysis& a) {
+  if (datum == HeightDatum::kGround && c.site.ground_altitude_m) {
+    a.height_datum_m = *c.site.ground_altitude_m;
+    a.height_label = "height above ground (m)";
+    return;
+  }
+  a.height_datum_m = 0.0;
+  a.height_label = "height above the WGS-84 ellipsoid (m)";
+  if (datum == HeightDatum::kGround) {
+    a.notes.emplace_back(
+        "heights are above the WGS-84 ellipsoid (the INS's datum): give site.ground_altitude_m "
+        "in the flight configuration for heights above ground");
+  }
+}
+
+// The sonic's mean wind and spread over the flight's time span, at its height when known.
+void ReferenceAtItsHeight(const flight::FlightConfig& c, const flight::SonicSeries& sonic,
+                          const flight::WindSeries& wind, FlightAnalysis& a) {
+  if (wind.size() < 2) return;
+  const double t0 = wind.time_unix_s.front(), t1 = wind.time_unix_s.back();
+  std::vector<double> u, v, w;
+  for (std::size_t i = 0; i < sonic.size(); ++i) {
+    if (sonic.time_unix_s[i] < t0 || sonic.time_unix_s[i] > t1) continue;
+    if (!std::isfinite(sonic.u[i] + sonic.v[i] + sonic.w[i])) continue;
+    u.push_back(sonic.u[i]), v.push_back(sonic.v[i]), w.push_back(sonic.w[i]);
+  }
+  auto stress = profile::ComputeReynoldsStress(u, v, w);
+  if (u.size() < 10 || !stress) {
+    a.notes.emplace_back("ground reference: too few samples during the flight for its profile");
+    return;
+  }
+  double me = 0.0, mn = 0.0;
+  for (std::size_t i = 0; i < u.size(); ++i) me += u[i], mn += v[i];
+  me /= static_cast<double>(u.size()), mn /= static_cast<double>(u.size());
+  FlightAnalysis::ReferenceWind r;
+  r.speed_mps = std::hypot(me, mn);
+  double from = std::atan2(-me, -mn) * 180.0 / std::numbers::pi;
+  r.from_direction_deg = from < 0.0 ? from + 360.0 : from;
+  r.speed_sd_mps = std::sqrt(std::max(0.0, stress->u1u1));
+  r.direction_sd_deg =
+      std::atan2(std::sqrt(std::max(0.0, stress->u2u2)), r.speed_mps) * 180.0 / std::numbers::pi;
+  if (c.site.reference_height_m && c.site.ground_altitude_m) {
+    r.height_m = *c.site.ground_altitude_m + *c.site.reference_height_m - a.height_datum_m;
+  } else {
+    a.notes.emplace_back(
+        "ground reference: its height is not known (site.reference_height_m and "
+        "site.ground_altitude_m), so the profiles do not show it");
+  }
+  a.reference_wind = r;
 }
 
 }  // namespace
 
 Status FlightAnalysisOptions::Validate() const {
-  if (!(profile_bin_m > 0.0)) {
-    return MakeError(ErrorCode::kInvalidArgument, "flight analysis: profile bin must be > 0 m");
-  }
   if (!(reference_average_s >= 0.0)) {
     return MakeError(ErrorCode::kInvalidArgument, "flight analysis: reference average >= 0 s");
   }
@@ -114,7 +173,18 @@ Result<FlightAnalysis> AnalyseFlight(const std::filesystem::path& config_path,
   if (!before) return std::unexpected(before.error());
   a.before = std::move(before->wind);
   const double rate = a.aligned.output_rate_hz;
-  Evidence(a.before, options, rate, a.spectrum_before, a.profile_before, a.notes, "before");
+  SpeedSpectrum(a.before, options, rate, a.spectrum_before, a.notes, "before");
+  HeightAxis(a.config, options.height_datum, a);
+  std::vector<profile::Level> levels;
+  if (a.before.size() > 0) {
+    auto found = profile::FindLevels(a.before.time_unix_s, a.before.altitude_m);
+    if (found) {
+      levels = std::move(*found);
+    } else {
+      a.notes.push_back("profile: " + found.error().message);
+    }
+  }
+  a.profile_before = LevelWinds(a.before, rate, levels, a.notes, "before");
   if (options.correct) {
     auto summary = bias::EstimateBiases(a.config, a.aligned, calibration, options.bias, progress);
     if (!summary) return std::unexpected(summary.error());
@@ -122,9 +192,11 @@ Result<FlightAnalysis> AnalyseFlight(const std::filesystem::path& config_path,
     if (!after) return std::unexpected(after.error());
     a.correction = std::move(*summary);
     a.after = std::move(after->wind);
-    Evidence(*a.after, options, rate, a.spectrum_after, a.profile_after, a.notes, "after");
+    SpeedSpectrum(*a.after, options, rate, a.spectrum_after, a.notes, "after");
+    a.profile_after = LevelWinds(*a.after, rate, levels, a.notes, "after");
   }
   if (a.reference) {
+    ReferenceAtItsHeight(a.config, *a.reference, a.before, a);
     auto b = bias::CompareWithReference(a.before, *a.reference, options.reference_average_s);
     if (b) {
       a.reference_before = *b;

@@ -18,6 +18,10 @@ probecal_add_qtest(probecal_ui_tests Ui.Workstation workstation_test.cpp
                    nlohmann_json::nlohmann_json)
 # Issue 20: the plots' geometry (legends, masks, bins) and their PNG/PDF export.
 probecal_add_qtest(probecal_plot_geometry_tests Ui.PlotGeometry plot_geometry_test.cpp)
+# Issue 20: every panel at 1400 x 900 and the flight report's plots (placeholders, legends, points
+# inside their axes, tables that fit).
+probecal_add_qtest(probecal_layout_geometry_tests Ui.LayoutGeometry layout_geometry_test.cpp
+                   nlohmann_json::nlohmann_json)
 # Issue 23: the Rig panel at a real rig (configuration vs simulated, layout, move-to, e-stop on
 # VXM and GRBL, Ctrl+Q).
 probecal_add_qtest(probecal_rig_panel_tests Ui.RigPanel rig_panel_test.cpp)

@@ -75,6 +75,11 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   beta_surface_ = new PlotView(this);
   alpha_map_ = new PlotView(this);
   beta_map_ = new PlotView(this);
+  // What each plot will show (issue 20: no empty axes before the first fit).
+  alpha_surface_->setPlaceholder(tr("fit a probe to see its fitted alpha surface"));
+  beta_surface_->setPlaceholder(tr("fit a probe to see its fitted beta surface"));
+  alpha_map_->setPlaceholder(tr("fit a probe to see the alpha error map of its validation points"));
+  beta_map_->setPlaceholder(tr("fit a probe to see the beta error map of its validation points"));
   maps->addWidget(alpha_surface_, 0, 0);
   maps->addWidget(beta_surface_, 0, 1);
   maps->addWidget(alpha_map_, 1, 0);

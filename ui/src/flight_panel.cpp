@@ -86,11 +86,23 @@ FlightPanel::FlightPanel(QWidget* parent) : QWidget(parent) {
   streams_ = new PlotView(this);
   wind_ = new PlotView(this);
   spectra_ = new PlotView(this);
-  profiles_ = new PlotView(this);
+  speed_profile_ = new PlotView(this);
+  direction_profile_ = new PlotView(this);
+  streams_->setObjectName(QStringLiteral("streams_plot"));
+  speed_profile_->setObjectName(QStringLiteral("speed_profile_plot"));
+  direction_profile_->setObjectName(QStringLiteral("direction_profile_plot"));
+  // What each plot will show once a flight is processed (issue 20: no empty axes).
+  const QString after = tr(" appear here once a flight is processed");
+  streams_->setPlaceholder(tr("the INS ground speed and the probe airspeed") + after);
+  wind_->setPlaceholder(tr("the horizontal wind before and after the correction") + after);
+  spectra_->setPlaceholder(tr("the spectra of the horizontal wind speed") + after);
+  speed_profile_->setPlaceholder(tr("the wind speed of each loiter level") + after);
+  direction_profile_->setPlaceholder(tr("the wind direction of each loiter level") + after);
   plots->addWidget(streams_, 0, 0);
-  plots->addWidget(wind_, 0, 1);
+  plots->addWidget(wind_, 0, 1, 1, 2);
   plots->addWidget(spectra_, 1, 0);
-  plots->addWidget(profiles_, 1, 1);
+  plots->addWidget(speed_profile_, 1, 1);
+  plots->addWidget(direction_profile_, 1, 2);
   layout->addLayout(plots, 1);
 
   connect(browse, &QPushButton::clicked, this, [this] {
@@ -174,7 +186,8 @@ void FlightPanel::Show(const calibration::FlightAnalysis& a) {
   DrawAlignedStreams(streams_, a);
   DrawWindBeforeAfter(wind_, a);
   DrawSpeedSpectra(spectra_, a);
-  DrawAltitudeProfiles(profiles_, a);
+  DrawWindProfile(speed_profile_, a, ProfileQuantity::kSpeed);
+  DrawWindProfile(direction_profile_, a, ProfileQuantity::kDirection);
   const QString version = a.calibration.version == "file"
                               ? tr("from its file")
                               : tr("version %1").arg(QString::fromStdString(a.calibration.version));

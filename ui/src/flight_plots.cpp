@@ -1,6 +1,8 @@
 #include "probecal/ui/flight_plots.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/plot_view.hpp"
@@ -9,6 +11,7 @@ namespace probecal::ui {
 namespace {
 
 const QColor kBefore(150, 150, 150), kAfter(31, 119, 180), kReference(214, 39, 40);
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 QCPGraph* Line(PlotView* plot, const QString& name, QColor colour, double width = 1.0) {
   QCPGraph* g = plot->addGraph();
@@ -32,6 +35,15 @@ void AddSpeed(QCPGraph* g, const flight::WindSeries& w, double t0) {
     y.push_back(w.speed[i]);  // NaN samples leave gaps
   }
   g->setData(x, y, true);
+}
+
+// A graph's keys must ascend: the levels in height order.
+std::vector<const profile::LevelWind*> SortedByHeight(const std::vector<profile::LevelWind>& v) {
+  std::vector<const profile::LevelWind*> order;
+  for (const auto& l : v) order.push_back(&l);
+  std::sort(order.begin(), order.end(),
+            [](auto* x, auto* y) { return x->altitude_m < y->altitude_m; });
+  return order;
 }
 
 void Finish(PlotView* plot, const QString& x, const QString& y) {
@@ -101,21 +113,86 @@ void DrawSpeedSpectra(PlotView* plot, const calibration::FlightAnalysis& a) {
     line->point2->setCoords(f, 1e6);
     line->setPen(QPen(kReference, 1, Qt::DashLine));
   }
-  Finish(plot, QObject::tr("frequency (Hz)"), QObject::tr("PSD of horizontal speed (m^2/s^2/Hz)"));
+  Finish(plot, QObject::tr("frequency (Hz)"), QObject::tr("speed PSD (m²/s²/Hz)"));
 }
 
-void DrawAltitudeProfiles(PlotView* plot, const calibration::FlightAnalysis& a) {
+void DrawWindProfile(PlotView* plot, const calibration::FlightAnalysis& a, ProfileQuantity what) {
   plot->clearPlottables();
-  auto add = [&](const std::vector<bias::ProfileBin>& bins, const QString& name, QColor c) {
-    auto* curve = new QCPCurve(plot->xAxis, plot->yAxis);
-    curve->setName(name);
-    curve->setPen(QPen(c, 1.5));
-    curve->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, c, 4));
-    for (const auto& b : bins) curve->addData(b.speed_mps, b.altitude_m);
+  plot->setPlaceholder(
+      QObject::tr("no loiter levels in this flight: a level is a steady height "
+                  "held for at least 60 s (as flight profile finds them)"));
+  const bool speed = what == ProfileQuantity::kSpeed;
+  // Directions unwrapped around the circular mean of the levels (a profile across north).
+  double centre = 0.0;
+  if (!speed) {
+    double s = 0.0, c = 0.0;
+    for (const auto& l : a.profile_before) {
+      s += std::sin(l.from_direction_deg * kDegree), c += std::cos(l.from_direction_deg * kDegree);
+    }
+    centre = std::atan2(s, c) / kDegree;
+    if (centre < 0.0) centre += 360.0;
+  }
+  const auto value = [&](double speed_mps, double direction_deg) {
+    if (speed) return speed_mps;
+    return centre + std::remainder(direction_deg - centre, 360.0);
   };
-  add(a.profile_before, QObject::tr("before"), kBefore);
-  if (a.after) add(a.profile_after, QObject::tr("after"), kAfter);
-  Finish(plot, QObject::tr("horizontal wind (m/s)"), QObject::tr("altitude (m)"));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& l : a.profile_before)
+    lo = std::min(lo, l.altitude_m), hi = std::max(hi, l.altitude_m);
+  const double offset = 0.012 * std::max(hi - lo, 20.0);  // before and after side by side
+  const auto add = [&](const std::vector<profile::LevelWind>& levels, const QString& name,
+                       QColor colour, double shift) {
+    if (levels.empty()) return;
+    QVector<double> h, v, sd, sem;
+    for (const auto* l : SortedByHeight(levels)) {
+      h.push_back(l->altitude_m - a.height_datum_m + shift);
+      v.push_back(value(l->speed_mps, l->from_direction_deg));
+      sd.push_back(speed ? l->speed_sd_mps : l->direction_sd_deg);
+      sem.push_back(speed ? l->speed_sem_mps : l->direction_sem_deg);
+    }
+    auto* g = new QCPGraph(plot->yAxis, plot->xAxis);  // key: height (vertical)
+    g->setName(name);
+    g->setLineStyle(QCPGraph::lsNone);  // repeated visits of a height: no zig-zag through them
+    g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, colour, 6));
+    g->setData(h, v, true);
+    for (const bool spread : {true, false}) {
+      auto* bars = new QCPErrorBars(plot->yAxis, plot->xAxis);
+      bars->removeFromLegend();
+      bars->setDataPlottable(g);
+      bars->setErrorType(QCPErrorBars::etValueError);
+      bars->setPen(QPen(colour, spread ? 1.0 : 3.0));
+      bars->setWhiskerWidth(spread ? 6 : 0);
+      bars->setData(spread ? sd : sem);
+    }
+  };
+  add(a.profile_before, QObject::tr("before correction"), kBefore, a.after ? -offset : 0.0);
+  if (a.after) add(a.profile_after, QObject::tr("after correction"), kAfter, offset);
+  if (a.reference_wind && a.reference_wind->height_m && !a.profile_before.empty()) {
+    const auto& r = *a.reference_wind;
+    auto* g = new QCPGraph(plot->yAxis, plot->xAxis);
+    g->setName(QObject::tr("ground reference"));
+    g->setLineStyle(QCPGraph::lsNone);
+    g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDiamond, kReference, 8));
+    g->setData({*r.height_m}, {value(r.speed_mps, r.from_direction_deg)});
+    auto* bars = new QCPErrorBars(plot->yAxis, plot->xAxis);
+    bars->removeFromLegend();
+    bars->setDataPlottable(g);
+    bars->setPen(QPen(kReference, 1.0));
+    bars->setData({speed ? r.speed_sd_mps : r.direction_sd_deg});
+  }
+  plot->xAxis->setLabel(speed ? QObject::tr("wind speed (m/s): mean, 1 sigma, its uncertainty")
+                              : QObject::tr("wind from (deg): mean, 1 sigma, its uncertainty"));
+  plot->yAxis->setLabel(QString::fromStdString(a.height_label));
+  plot->legend->setVisible(!a.profile_before.empty());
+  plot->rescaleAxes();
+  // Room around the points and bars: nothing on the frame.
+  for (QCPAxis* axis : {plot->xAxis, plot->yAxis}) {
+    const QCPRange r = axis->range();
+    const double pad = std::max(0.08 * r.size(), axis == plot->yAxis ? 5.0 : 0.2);
+    axis->setRange(r.lower - pad, r.upper + pad);
+  }
+  PlaceLegendClear(plot);
+  plot->replot();
 }
 
 QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a) {

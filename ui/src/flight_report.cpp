@@ -86,14 +86,28 @@ std::unique_ptr<ReportWriter> BuildFlightReport(const calibration::FlightAnalysi
     DrawAlignedStreams(row.back().get(), a);
     r->plots(std::move(row), 220);
   }
-  r->heading(QStringLiteral("Spectra and profiles"));
+  r->heading(QStringLiteral("Spectra"));
   {
     std::vector<std::unique_ptr<PlotView>> row;
     row.push_back(NewPlot());
     DrawSpeedSpectra(row.back().get(), a);
+    r->plots(std::move(row), 240);
+  }
+  r->heading(QStringLiteral("Wind profile of the loiter levels"));
+  r->paragraph(
+      QStringLiteral(
+          "Per level: the mean (point), the spread of the samples (1 sigma, thin bar) and the "
+          "uncertainty of the mean (thick bar: the spread over the root of the level's independent "
+          "samples, from its integral length scale); before and after the correction drawn a small "
+          "height offset apart. Height axis: %1.")
+          .arg(Str(a.height_label)));
+  {
+    std::vector<std::unique_ptr<PlotView>> row;
     row.push_back(NewPlot());
-    DrawAltitudeProfiles(row.back().get(), a);
-    r->plots(std::move(row), 280);
+    DrawWindProfile(row.back().get(), a, ProfileQuantity::kSpeed);
+    row.push_back(NewPlot());
+    DrawWindProfile(row.back().get(), a, ProfileQuantity::kDirection);
+    r->plots(std::move(row), 320);
   }
   if (a.reference_before || a.reference_after) {
     r->heading(QStringLiteral("Ground reference (%1-s vector means)")

@@ -24,7 +24,8 @@ QRectF LegendRect(PlotView* plot, Qt::Alignment alignment, QSize size) {
   return plot->legend->outerRect();
 }
 
-// Plotted points and segment midpoints of the visible graphs inside `r` (pixels).
+// Plotted points and segment midpoints of the visible graphs inside `r` (pixels), and points
+// along the visible error bars (profiles: bars of the spread around each level's mean).
 int CountInside(PlotView* plot, const QRectF& r) {
   const QRectF near = r.adjusted(-3, -3, 3, 3);
   int n = 0;
@@ -39,12 +40,30 @@ int CountInside(PlotView* plot, const QRectF& r) {
         have_previous = false;
         continue;
       }
-      const QPointF p(graph->keyAxis()->coordToPixel(d.key),
-                      graph->valueAxis()->coordToPixel(d.value));
+      const QPointF p = graph->coordsToPixels(d.key, d.value);  // either orientation
       if (near.contains(p)) ++n;
       if (lines && have_previous && near.contains((p + previous) / 2.0)) ++n;
       previous = p;
       have_previous = true;
+    }
+  }
+  for (int k = 0; k < plot->plottableCount(); ++k) {
+    auto* bars = qobject_cast<QCPErrorBars*>(plot->plottable(k));
+    if (bars == nullptr || !bars->visible() || bars->dataPlottable() == nullptr) continue;
+    QCPAbstractPlottable* owner = bars->dataPlottable();
+    QCPPlottableInterface1D* points = owner->interface1D();
+    if (points == nullptr) continue;
+    const int count = std::min(bars->dataCount(), points->dataCount());
+    for (int i = 0; i < count; ++i) {
+      const double key = points->dataMainKey(i), value = points->dataMainValue(i);
+      const QCPErrorBarsData& e = bars->data()->at(i);
+      for (double f = -1.0; f <= 1.0; f += 0.25) {
+        const double err = f < 0.0 ? e.errorMinus : e.errorPlus;
+        const QPointF p = bars->errorType() == QCPErrorBars::etValueError
+                              ? owner->coordsToPixels(key, value + f * err)
+                              : owner->coordsToPixels(key + f * err, value);
+        if (std::isfinite(p.x()) && std::isfinite(p.y()) && near.contains(p)) ++n;
+      }
     }
   }
   return n;
@@ -74,6 +93,7 @@ bool LegendIsInset(PlotView* plot) {
 
 void PlaceLegendClear(PlotView* plot, QSize size) {
   if (!LegendIsInset(plot)) return;
+  plot->setProperty(kPlaceLegendProperty, true);
   QCPLayoutInset* inset = plot->axisRect()->insetLayout();
   inset->setInsetPlacement(0, QCPLayoutInset::ipBorderAligned);
   // A second placement (the report's size after the widget's) starts from the data's own range,

@@ -20,7 +20,13 @@ LiveTracePlot::LiveTracePlot(const QStringList& channels, QWidget* parent) : Plo
   }
   xAxis->setLabel(tr("rig time (s)"));
   yAxis->setLabel(tr("pressure (Pa)"));
+  // The legend in a row of its own above the axis rect: live traces fill every corner of it.
   legend->setVisible(true);
+  plotLayout()->insertRow(0);
+  plotLayout()->addElement(0, 0, legend);
+  legend->setFillOrder(QCPLegend::foColumnsFirst);
+  legend->setWrap(channels.size());
+  plotLayout()->setRowStretchFactor(0, 0.001);
   setNotAntialiasedElements(QCP::aeAll);
   connect(&timer_, &QTimer::timeout, this, [this] { refresh(); });
   setRedrawInterval(33);

@@ -1,9 +1,12 @@
 #include "probecal/ui/plot_view.hpp"
 
+#include "probecal/ui/legend_placement.hpp"
+
 #include <QContextMenuEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QResizeEvent>
 #include <QSettings>
 
 namespace probecal::ui {
@@ -63,6 +66,37 @@ Status PlotView::exportTo(const QString& path, int width, int height) {
 void PlotView::layOutAt(QSize size) {
   if (size.isValid()) setViewport(QRect(QPoint(0, 0), size));
   updateLayout();
+}
+
+bool PlotView::isEmpty() const {
+  auto* self = const_cast<PlotView*>(this);  // QCustomPlot's accessors are not const
+  for (int i = 0; i < plottableCount(); ++i) {
+    bool found = false;
+    self->plottable(i)->getKeyRange(found);
+    if (found) return false;
+  }
+  return true;
+}
+
+void PlotView::draw(QCPPainter* painter) {
+  if (!showsPlaceholder()) {
+    QCustomPlot::draw(painter);
+    return;
+  }
+  const QRect area = viewport();
+  painter->fillRect(area, QColor(250, 250, 250));
+  painter->setPen(QColor(120, 120, 120));
+  painter->setFont(QFont(font().family(), 9));
+  painter->drawText(area.adjusted(16, 16, -16, -16), Qt::AlignCenter | Qt::TextWordWrap,
+                    placeholder_);
+}
+
+void PlotView::resizeEvent(QResizeEvent* event) {
+  QCustomPlot::resizeEvent(event);
+  if (property(kPlaceLegendProperty).toBool() && !showsPlaceholder()) {
+    PlaceLegendClear(this, event->size());
+    replot(rpQueuedReplot);
+  }
 }
 
 void PlotView::resetView() {

@@ -105,6 +105,7 @@ ProbeLibraryPanel::ProbeLibraryPanel(QWidget* parent) : QWidget(parent) {
   middle->addWidget(message_);
   layout->addLayout(middle, 2);
   compare_plot_ = new PlotView(this);
+  compare_plot_->setPlaceholder(tr("compare two versions to see their difference map"));
   layout->addWidget(compare_plot_, 1);
 
   connect(probes_, &QTableWidget::itemSelectionChanged, this, &ProbeLibraryPanel::ShowVersions);

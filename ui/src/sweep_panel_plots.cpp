@@ -1,6 +1,7 @@
 // SweepPanel: the live traces, the Cp_pitch-Cp_yaw spider and the grid map of progress.
 #include "probecal/core/coefficients.hpp"
 #include "probecal/core/probe.hpp"
+#include "probecal/ui/legend_placement.hpp"
 #include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/sweep_panel.hpp"
 
@@ -11,8 +12,12 @@ void SweepPanel::SetupPlots() {
                                   QStringLiteral("P4"), QStringLiteral("P5"), QStringLiteral("q")},
                                  this);
   pressures_->setWindowSeconds(30.0);
+  pressures_->setPlaceholder(tr("the hole pressures and q appear here while a sweep runs"));
 
   spider_ = new PlotView(this);
+  spider_->setPlaceholder(
+      tr("the spider of the measured points (Cp_yaw, Cp_pitch) appears here "
+         "as the sweep measures them"));
   QCPGraph* cp = spider_->addGraph();
   cp->setLineStyle(QCPGraph::lsNone);
   cp->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(31, 119, 180), 5));
@@ -22,6 +27,9 @@ void SweepPanel::SetupPlots() {
   spider_->yAxis->setRange(-3, 3);
 
   grid_ = new PlotView(this);
+  grid_->setPlaceholder(
+      tr("the sweep's planned and measured pitch/yaw grid appears here once a "
+         "plan is chosen"));
   QCPGraph* planned = grid_->addGraph();
   planned->setName(tr("planned"));
   planned->setLineStyle(QCPGraph::lsNone);
@@ -48,6 +56,7 @@ void SweepPanel::ShowPlannedGrid(const std::vector<calibration::PlannedPoint>& p
   grid_->rescaleAxes();
   grid_->xAxis->scaleRange(1.1);
   grid_->yAxis->scaleRange(1.1);
+  PlaceLegendClear(grid_);  // the measured points land on the planned ones
   grid_->replot();
 }
 

@@ -258,6 +258,20 @@ Status ReadMounting(const Reader& rd, const json& doc, std::array<double, 3>& ou
   return {};
 }
 
+Status ReadSite(const Reader& rd, const json& doc, FlightSite& out) {
+  if (!doc.contains("site")) return {};
+  const json& s = doc["site"];
+  PROBECAL_TRY(rd.OnlyKnown(s, "site", {"ground_altitude_m", "reference_height_m"}));
+  for (auto [key, slot] : {std::pair{"ground_altitude_m", &out.ground_altitude_m},
+                           std::pair{"reference_height_m", &out.reference_height_m}}) {
+    if (!s.contains(key)) continue;
+    double v = 0.0;
+    PROBECAL_TRY(rd.Read(s, "site", key, v));
+    *slot = v;
+  }
+  return {};
+}
+
 }  // namespace
 
 Status FlightConfig::Validate() const {
@@ -304,6 +318,14 @@ Status FlightConfig::Validate() const {
   if (time_window_s && !((*time_window_s)[0] < (*time_window_s)[1])) {
     return fail("time_window_s: expected [start, end] with start < end");
   }
+  if (site.ground_altitude_m &&
+      !(*site.ground_altitude_m >= -500.0 && *site.ground_altitude_m <= 9000.0)) {
+    return fail("site.ground_altitude_m: metres above the WGS-84 ellipsoid within -500..9000");
+  }
+  if (site.reference_height_m &&
+      !(*site.reference_height_m >= 0.0 && *site.reference_height_m <= 1000.0)) {
+    return fail("site.reference_height_m: metres above ground within 0..1000");
+  }
   return {};
 }
 
@@ -318,7 +340,7 @@ Result<FlightConfig> ParseFlightConfig(std::string_view bytes,
       rd.OnlyKnown(doc, "",
                    {"schema", "schema_version", "flight_id", "platform_name", "calibration",
                     "streams", "time_reference", "lever_arm_m", "probe_mounting_deg",
-                    "output_rate_hz", "alignment", "time_window_s", "truth", "comment"}));
+                    "output_rate_hz", "alignment", "time_window_s", "site", "truth", "comment"}));
   const std::filesystem::path base = source.parent_path();
   FlightConfig c;
   c.source = source;
@@ -349,6 +371,7 @@ Result<FlightConfig> ParseFlightConfig(std::string_view bytes,
     if (w->size() != 2) return rd.Fail("time_window_s", "expected [start, end]");
     c.time_window_s = std::array<double, 2>{(*w)[0], (*w)[1]};
   }
+  PROBECAL_TRY(ReadSite(rd, doc, c.site));
   c.truth = Resolve(base, rd.OptionalString(doc, "truth"));
   PROBECAL_TRY(c.Validate());
   return c;

@@ -54,6 +54,34 @@ Result<FlightProfile> ComputeFlightProfile(const flight::WindSeries& wind, doubl
   return out;
 }
 
+LevelWind SummariseLevelWind(const flight::WindSeries& wind, const LevelStatistics& s) {
+  LevelWind w;
+  w.altitude_m = s.level.altitude_mean_m;
+  w.altitude_sd_m = s.level.altitude_sd_m;
+  w.speed_mps = s.speed_mps;
+  w.from_direction_deg = s.from_direction_deg;
+  w.speed_sd_mps = std::sqrt(std::max(0.0, s.stress.u1u1));
+  const double cross = std::sqrt(std::max(0.0, s.stress.u2u2));
+  w.direction_sd_deg = std::atan2(cross, s.speed_mps) * 180.0 / std::numbers::pi;
+  double airspeed = 0.0, count = 0.0;
+  const std::size_t end = std::min(s.level.end, wind.airspeed_mps.size());
+  for (std::size_t i = s.level.begin; i < end; ++i) {
+    if (std::isfinite(wind.airspeed_mps[i])) airspeed += wind.airspeed_mps[i], count += 1.0;
+  }
+  const double n = static_cast<double>(s.samples);
+  double independent = n;
+  if (count > 0.0 && airspeed > 0.0 && std::isfinite(s.integral_length_m) &&
+      s.integral_length_m > 0.0) {
+    const double integral_time_s = s.integral_length_m / (airspeed / count);
+    independent = s.level.duration_s() / (2.0 * integral_time_s);
+  }
+  w.independent_samples = std::clamp(independent, 1.0, std::max(1.0, n));
+  const double root = std::sqrt(w.independent_samples);
+  w.speed_sem_mps = w.speed_sd_mps / root;
+  w.direction_sem_deg = w.direction_sd_deg / root;
+  return w;
+}
+
 Result<std::vector<ReferenceInterval>> ReferenceIntervals(const flight::SonicSeries& sonic,
                                                           double interval_s) {
   if (!(interval_s > 0.0) || sonic.size() < 10) {

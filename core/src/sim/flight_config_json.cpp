@@ -32,6 +32,11 @@ nlohmann::json FlightConfigJson(const SyntheticFlight& flight, const SyntheticFl
       {"alignment",
        {{"probe_daq",
          {{"reference", {{"pitot_behind_probe_m", o.sensors.autopilot.pitot_behind_probe_m}}}}}}},
+      // The site as a user knows it: the ground in the INS's datum (above the ellipsoid) and
+      // the sonic mast's height.
+      {"site",
+       {{"ground_altitude_m", o.trajectory.ground_altitude_msl_m + o.trajectory.geoid_undulation_m},
+        {"reference_height_m", o.sensors.sonic.height_m}}},
       {"truth", names.truth},
   };
 }

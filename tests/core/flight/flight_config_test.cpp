@@ -52,6 +52,22 @@ TEST(FlightConfig, ReadsMembersAndResolvesPathsAgainstTheFilesFolder) {
   EXPECT_EQ(c->alignment.ins.method, StreamAlignment::Method::kAuto);
 }
 
+// Issue 20: the site's ground altitude (the INS's datum) and the ground reference's height.
+TEST(FlightConfig, SiteGivesTheGroundAndTheReferenceHeight) {
+  auto none = ParseFlightConfig(kMinimal, "/d/flight.json");
+  ASSERT_TRUE(none) << none.error().ToString();
+  EXPECT_FALSE(none->site.ground_altitude_m);
+  EXPECT_FALSE(none->site.reference_height_m);
+  auto c = ParseFlightConfig(
+      Replace(kMinimal, "\"output_rate_hz\": 100",
+              "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": 362.5, "
+              "\"reference_height_m\": 10}"),
+      "/d/flight.json");
+  ASSERT_TRUE(c) << c.error().ToString();
+  EXPECT_EQ(c->site.ground_altitude_m, 362.5);
+  EXPECT_EQ(c->site.reference_height_m, 10.0);
+}
+
 TEST(FlightConfig, CalibrationFromTheProbeLibrary) {
   auto c = ParseFlightConfig(
       Replace(kMinimal, R"({"file": "cal/kirk.json"})", R"({"probe": "Kirk", "version": 3})"),
@@ -82,6 +98,17 @@ TEST(FlightConfig, BadMembersAreNamedInTheError) {
        "transducer map"},
       {"\"schema_version\": 1", "\"schema_version\": 2", "version 2 is not supported"},
       {"\"pitch\": 2.0", "\"pitch\": 60", "probe_mounting_deg"},
+      // Issue 20: the site of the heights above ground.
+      {"\"output_rate_hz\": 100", "\"output_rate_hz\": 100, \"site\": 300",
+       "site: expected an object"},
+      {"\"output_rate_hz\": 100", "\"output_rate_hz\": 100, \"site\": {\"ground_m\": 3}",
+       "site.ground_m: unknown member"},
+      {"\"output_rate_hz\": 100",
+       "\"output_rate_hz\": 100, \"site\": {\"reference_height_m\": -2}",
+       "site.reference_height_m"},
+      {"\"output_rate_hz\": 100",
+       "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": \"high\"}",
+       "site.ground_altitude_m"},
   };
   for (const BadCase& bad : cases) {
     auto c = ParseFlightConfig(Replace(kMinimal, bad.from, bad.to), "/d/flight.json");

@@ -15,6 +15,7 @@
 #include "probecal/core/bias/comparison.hpp"
 #include "probecal/core/flight/flight_config.hpp"
 #include "probecal/core/flight/flight_process.hpp"
+#include "probecal/core/profile/flight_profile.hpp"
 #include "probecal/core/progress.hpp"
 #include "probecal/core/signal/spectrum.hpp"
 
@@ -30,11 +31,15 @@ struct ResolvedCalibration {
 Result<ResolvedCalibration> ResolveFlightCalibration(const flight::FlightConfig& config,
                                                      const std::filesystem::path& default_database);
 
+// The height axis of the profiles: above ground (the site's ground altitude in FLIGHT.json; the
+// ellipsoid, said so, when it is not given) or above the WGS-84 ellipsoid (the INS's own datum).
+enum class HeightDatum { kGround, kEllipsoid };
+
 struct FlightAnalysisOptions {
   bool correct = true;  // estimate the biases and compute the corrected wind
   bias::BiasCorrectionOptions bias;
   std::filesystem::path default_database;
-  double profile_bin_m = 10.0;
+  HeightDatum height_datum = HeightDatum::kGround;
   double reference_average_s = 60.0;
   std::size_t spectrum_segment = 4096;  // samples per Welch segment
 
@@ -51,7 +56,17 @@ struct FlightAnalysis {
   std::optional<flight::SonicSeries> reference;
   std::optional<bias::ReferenceComparison> reference_before, reference_after;
   signal::Spectrum spectrum_before, spectrum_after;  // horizontal speed, log-binned
-  std::vector<bias::ProfileBin> profile_before, profile_after;
+  // The loiter levels of the flight (as `flight profile` finds them) with their wind before and
+  // after the correction; heights are the INS altitude minus height_datum_m, named by
+  // height_label. The ground reference's wind over the flight, at its height when it is known.
+  std::vector<profile::LevelWind> profile_before, profile_after;
+  double height_datum_m = 0.0;
+  std::string height_label;
+  struct ReferenceWind {
+    double speed_mps = 0.0, speed_sd_mps = 0.0, from_direction_deg = 0.0, direction_sd_deg = 0.0;
+    std::optional<double> height_m;  // on the profiles' height axis
+  };
+  std::optional<ReferenceWind> reference_wind;
   std::vector<std::string> notes;  // evidence that could not be computed, and why
 };
 

@@ -1,7 +1,8 @@
 // The Flight panel: open a flight configuration; the flight is processed off the UI thread
 // (load, align, wind, the bias correction of paper 000; progress bar, cooperative cancel), then
-// the aligned streams, the wind before and after the correction, the spectra, the altitude
-// profiles, the Delta-epsilon table with its uncertainties and the ground-reference comparison.
+// the aligned streams, the wind before and after the correction, the spectra, the wind speed and
+// direction profiles of the loiter levels, the Delta-epsilon table with its uncertainties and the
+// ground-reference comparison.
 #pragma once
 
 #include <QFutureWatcher>
@@ -66,7 +67,8 @@ class FlightPanel : public QWidget {
   PlotView* streams_;
   PlotView* wind_;
   PlotView* spectra_;
-  PlotView* profiles_;
+  PlotView* speed_profile_;
+  PlotView* direction_profile_;
   QFutureWatcher<FlightOutcome> watcher_;
   std::shared_ptr<std::atomic<bool>> cancel_flag_;
   FlightOutcome outcome_;

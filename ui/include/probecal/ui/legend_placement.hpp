@@ -11,6 +11,9 @@ namespace probecal::ui {
 
 class PlotView;
 
+// Set on a plot by PlaceLegendClear: its legend is placed again when the plot is resized.
+inline constexpr const char* kPlaceLegendProperty = "probecal_place_legend";
+
 // Places the visible legend of `plot` as above, laid out at `size` (invalid: the widget's size).
 void PlaceLegendClear(PlotView* plot, QSize size = {});
 // How many plotted points and segment midpoints lie under the legend as laid out at `size`

@@ -1,6 +1,7 @@
 // Every plot of the workstation: a QCustomPlot that can be zoomed (wheel) and panned (drag),
 // reset to its data, and exported as PNG or PDF from its context menu or from code (the reports
-// and the screenshots use the same path).
+// and the screenshots use the same path). A plot with no data draws its placeholder, the text
+// that says what will appear there, instead of empty axes (issue 20).
 #pragma once
 
 #include <QString>
@@ -29,10 +30,22 @@ class PlotView : public QCustomPlot {
   // Lays the plot out (axes, margins, legend) at `size` as a draw at that size would, without
   // drawing (invalid: the current viewport), so that geometry can be read before the draw.
   void layOutAt(QSize size);
+  // What an empty plot says instead of its axes; shown while no plottable holds data.
+  void setPlaceholder(const QString& text) { placeholder_ = text; }
+  [[nodiscard]] QString placeholder() const { return placeholder_; }
+  // True when no plottable holds a finite point: what draws the placeholder.
+  [[nodiscard]] bool isEmpty() const;
+  [[nodiscard]] bool showsPlaceholder() const { return !placeholder_.isEmpty() && isEmpty(); }
 
  protected:
+  void draw(QCPPainter* painter) override;
+  // A plot whose legend was placed clear of its data places it again at its new size.
+  void resizeEvent(QResizeEvent* event) override;
   void contextMenuEvent(QContextMenuEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
+
+ private:
+  QString placeholder_;
 };
 
 }  // namespace probecal::ui

@@ -42,6 +42,8 @@ class ReportWriter {
   void newPage();
 
   [[nodiscard]] int pageCount() const { return static_cast<int>(pages_.size()); }
+  // The plots as laid out for their pages (each at the size it is drawn at), for the tests.
+  [[nodiscard]] const std::vector<std::unique_ptr<PlotView>>& plotViews() const { return plots_; }
   Status writePdf(const QString& path) const;
   Status writePng(const QString& path, int page, double scale = 2.0) const;
 

@@ -83,6 +83,14 @@ struct AlignmentOptions {
   StreamAlignment probe_daq, ins, ptu;
 };
 
+// Where the flight was flown (issue 20): the ground's altitude in the INS's own datum (the VN-300
+// reports heights above the WGS-84 ellipsoid), so that heights are shown above ground, and the
+// ground reference's height above ground, so that it is drawn at its height.
+struct FlightSite {
+  std::optional<double> ground_altitude_m;   // above the WGS-84 ellipsoid (the INS's datum)
+  std::optional<double> reference_height_m;  // the sonic's height above ground
+};
+
 struct FlightConfig {
   std::filesystem::path source;  // the configuration file itself
   std::string flight_id;
@@ -96,7 +104,8 @@ struct FlightConfig {
   double output_rate_hz = 200.0;
   AlignmentOptions alignment;
   std::optional<std::array<double, 2>> time_window_s;  // reference-clock window to process
-  std::filesystem::path truth;                         // optional truth file of a synthetic flight
+  FlightSite site;
+  std::filesystem::path truth;  // optional truth file of a synthetic flight
 
   [[nodiscard]] Status Validate() const;
 };

@@ -24,6 +24,19 @@ Result<FlightProfile> ComputeFlightProfile(const flight::WindSeries& wind, doubl
                                            const LevelStatisticsOptions& options = {},
                                            double same_altitude_m = 5.0);
 
+// A level's wind as a profile plot shows it (issue 20): the mean with the spread of the samples
+// (1 sigma) and the uncertainty of the mean. The spread of the speed is that of u1 (along the mean
+// wind), of the direction atan(sigma_u2 / U); the mean's uncertainty is the spread over the
+// square root of the level's independent samples, T / (2 T_int), with T_int the integral length
+// over the mean airspeed (all samples when the length scale is not known).
+struct LevelWind {
+  double altitude_m = 0.0, altitude_sd_m = 0.0;
+  double speed_mps = 0.0, speed_sd_mps = 0.0, speed_sem_mps = 0.0;
+  double from_direction_deg = 0.0, direction_sd_deg = 0.0, direction_sem_deg = 0.0;
+  double independent_samples = 0.0;
+};
+LevelWind SummariseLevelWind(const flight::WindSeries& wind, const LevelStatistics& level);
+
 // The sonic anemometer in consecutive intervals (paper 001 compares 5-minute statistics): mean
 // wind, k and the Reynolds stresses in the interval's mean-wind frame. Intervals with fewer than
 // half their samples are left out; none at all is an error.

@@ -1,0 +1,191 @@
+// Issue 20: every panel of the workstation at its default size (1400 x 900) and every plot of the
+// flight report, checked from QCustomPlot's own geometry and the tables' font metrics: no legend
+// over a plotted point or segment, every point and error bar inside its axis rect, an empty plot
+// showing its placeholder (not empty axes), no table text elided, no horizontal scroll bar. The
+// flight is a short stepped flight with the paper's biases (three loiter levels, a sonic at 15 m).
+#include <QCoreApplication>
+#include <QScrollBar>
+#include <QSignalSpy>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "probecal/calibration/synthetic_flight_files.hpp"
+#include "probecal/core/file_io.hpp"
+#include "probecal/core/sim/synthetic_flight.hpp"
+#include "probecal/ui/flight_panel.hpp"
+#include "probecal/ui/flight_report.hpp"
+#include "probecal/ui/legend_placement.hpp"
+#include "probecal/ui/main_window.hpp"
+#include "probecal/ui/plot_view.hpp"
+
+using namespace probecal;
+
+namespace {
+
+// Points (and error-bar ends) of the visible graphs outside the axis rect, in pixels.
+int PointsOutsideAxisRect(ui::PlotView* plot) {
+  const QRectF area = QRectF(plot->axisRect()->rect()).adjusted(-1.5, -1.5, 1.5, 1.5);
+  int outside = 0;
+  const auto check = [&](const QPointF& p) {
+    if (std::isfinite(p.x()) && std::isfinite(p.y()) && !area.contains(p)) ++outside;
+  };
+  for (int g = 0; g < plot->graphCount(); ++g) {
+    QCPGraph* graph = plot->graph(g);
+    if (!graph->visible()) continue;
+    for (const QCPGraphData& d : *graph->data()) check(graph->coordsToPixels(d.key, d.value));
+  }
+  for (int k = 0; k < plot->plottableCount(); ++k) {
+    auto* bars = qobject_cast<QCPErrorBars*>(plot->plottable(k));
+    if (bars == nullptr || bars->dataPlottable() == nullptr) continue;
+    QCPPlottableInterface1D* points = bars->dataPlottable()->interface1D();
+    for (int i = 0; i < std::min(bars->dataCount(), points->dataCount()); ++i) {
+      const QCPErrorBarsData& e = bars->data()->at(i);
+      const double key = points->dataMainKey(i), value = points->dataMainValue(i);
+      check(bars->dataPlottable()->coordsToPixels(key, value - e.errorMinus));
+      check(bars->dataPlottable()->coordsToPixels(key, value + e.errorPlus));
+    }
+  }
+  return outside;
+}
+
+// What is wrong with one plot as drawn at its size.
+QStringList PlotProblems(ui::PlotView* plot, const QString& where) {
+  QStringList out;
+  const QSize size = plot->size();
+  plot->layOutAt(size);
+  if (plot->isEmpty()) {
+    if (!plot->showsPlaceholder()) out << where + QStringLiteral(": empty axes, no placeholder");
+    return out;
+  }
+  if (const int n = ui::PointsUnderLegend(plot, size); n > 0) {
+    out << QStringLiteral("%1: %2 points under the legend").arg(where).arg(n);
+  }
+  plot->layOutAt(size);
+  if (const int n = PointsOutsideAxisRect(plot); n > 0) {
+    out << QStringLiteral("%1: %2 points outside the axis rect").arg(where).arg(n);
+  }
+  return out;
+}
+
+// What is wrong with one table as shown: a horizontal scroll bar, a header or cell text wider than
+// its column (what Qt would elide).
+QStringList TableProblems(QTableWidget* table, const QString& where) {
+  QStringList out;
+  if (table->horizontalScrollBar()->isVisible()) {
+    out << where + QStringLiteral(": horizontal scroll bar");
+  }
+  const QFontMetrics header(table->horizontalHeader()->font()), cell(table->font());
+  for (int c = 0; c < table->columnCount(); ++c) {
+    const int width = table->columnWidth(c);
+    if (const QTableWidgetItem* h = table->horizontalHeaderItem(c);
+        h != nullptr && header.horizontalAdvance(h->text()) + 6 > width) {
+      out << QStringLiteral("%1: header '%2' elided").arg(where, h->text());
+    }
+    for (int r = 0; r < table->rowCount(); ++r) {
+      const QTableWidgetItem* item = table->item(r, c);
+      if (item != nullptr && cell.horizontalAdvance(item->text()) + 6 > width) {
+        out << QStringLiteral("%1: cell '%2' elided").arg(where, item->text());
+      }
+    }
+  }
+  return out;
+}
+
+// Every visible plot and table of every tab of the window.
+QStringList WindowProblems(ui::MainWindow& w) {
+  QStringList out;
+  for (int t = 0; t < w.tabs()->count(); ++t) {
+    w.tabs()->setCurrentIndex(t);
+    QCoreApplication::processEvents();
+    const QString tab = w.tabs()->tabText(t);
+    QWidget* page = w.tabs()->widget(t);
+    int k = 0;
+    for (ui::PlotView* plot : page->findChildren<ui::PlotView*>()) {
+      if (plot->isVisible())
+        out << PlotProblems(plot, QStringLiteral("%1 plot %2").arg(tab).arg(k++));
+    }
+    for (QTableWidget* table : page->findChildren<QTableWidget*>()) {
+      if (table->isVisible())
+        out << TableProblems(table, tab + QStringLiteral(" ") + table->objectName());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+class LayoutGeometryTest : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void initTestCase() { QVERIFY(dir_.isValid()); }
+
+  // Issue 20: before any data, every panel's plots say what will appear there.
+  void Issue20EmptyPanelsShowPlaceholdersAndFit() {
+    ui::MainWindow w(dir_.filePath(QStringLiteral("empty.db")));
+    w.resize(1400, 900);
+    w.show();
+    const QStringList problems = WindowProblems(w);
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
+  }
+
+  // Issue 20: a processed stepped flight in the Flight panel and its report: legends clear of
+  // the data, points inside their axes, the profiles per level with the height above ground and
+  // the ground reference at its height.
+  void Issue20FlightPanelAndReportGeometry() {
+    auto scenario = nlohmann::json::parse(
+        ReadFileBytes(PROBECAL_SOURCE_DIR "/resources/flights/stepped-turbulent.json").value());
+    scenario["duration_s"] = 330;
+    scenario["trajectory"]["levels"] = nlohmann::json::parse(
+        R"([{"altitude_agl_m": 25, "dwell_s": 100}, {"altitude_agl_m": 60, "dwell_s": 90},
+            {"altitude_agl_m": 100, "dwell_s": 90}])");
+    auto options = sim::ParseSimulationOptions(scenario);
+    QVERIFY2(options.has_value(), options ? "" : options.error().ToString().c_str());
+    auto flight = sim::SimulateFlight(*options);
+    QVERIFY(flight.has_value());
+    const QString dir = dir_.filePath(QStringLiteral("stepped"));
+    QVERIFY(calibration::WriteSyntheticFlightFiles(*flight, dir.toStdString(), {}).has_value());
+
+    ui::MainWindow w(dir_.filePath(QStringLiteral("flight.db")));
+    w.resize(1400, 900);
+    w.show();
+    ui::FlightPanel* panel = w.flightPanel();
+    panel->setConfigPath(dir + QStringLiteral("/flight.json"));
+    QSignalSpy done(panel, &ui::FlightPanel::processingFinished);
+    QVERIFY(panel->startProcessing());
+    QVERIFY(done.wait(300000));
+    QVERIFY2(done.last().at(0).toBool(), qPrintable(panel->lastError()));
+    const calibration::FlightAnalysis& a = *panel->outcome().analysis;
+    QCOMPARE(a.profile_before.size(), std::size_t{3});
+    QCOMPARE(a.profile_after.size(), std::size_t{3});
+    QCOMPARE(QString::fromStdString(a.height_label), QStringLiteral("height above ground (m)"));
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double truth[] = {25.0, 60.0, 100.0};
+      QVERIFY(std::abs(a.profile_before[k].altitude_m - a.height_datum_m - truth[k]) < 3.0);
+      QVERIFY(a.profile_before[k].speed_sem_mps > 0.0);
+      QVERIFY(a.profile_before[k].speed_sem_mps < a.profile_before[k].speed_sd_mps);
+    }
+    QVERIFY(a.reference_wind && a.reference_wind->height_m);
+    QCOMPARE(*a.reference_wind->height_m, 15.0);
+
+    QStringList problems = WindowProblems(w);
+    const auto report = ui::BuildFlightReport(a);
+    int k = 0;
+    for (const auto& plot : report->plotViews()) {
+      problems << PlotProblems(plot.get(), QStringLiteral("flight report plot %1").arg(k++));
+    }
+    QVERIFY(k >= 5);
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
+  }
+
+ private:
+  QTemporaryDir dir_;
+};
+
+QTEST_MAIN(LayoutGeometryTest)
+#include "layout_geometry_test.moc"
