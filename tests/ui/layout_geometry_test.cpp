@@ -14,6 +14,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "layout_checks.hpp"
 #include "probecal/calibration/synthetic_flight_files.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/sim/synthetic_flight.hpp"
@@ -25,99 +26,8 @@
 
 using namespace probecal;
 
-namespace {
-
-// Points (and error-bar ends) of the visible graphs outside the axis rect, in pixels.
-int PointsOutsideAxisRect(ui::PlotView* plot) {
-  const QRectF area = QRectF(plot->axisRect()->rect()).adjusted(-1.5, -1.5, 1.5, 1.5);
-  int outside = 0;
-  const auto check = [&](const QPointF& p) {
-    if (std::isfinite(p.x()) && std::isfinite(p.y()) && !area.contains(p)) ++outside;
-  };
-  for (int g = 0; g < plot->graphCount(); ++g) {
-    QCPGraph* graph = plot->graph(g);
-    if (!graph->visible()) continue;
-    for (const QCPGraphData& d : *graph->data()) check(graph->coordsToPixels(d.key, d.value));
-  }
-  for (int k = 0; k < plot->plottableCount(); ++k) {
-    auto* bars = qobject_cast<QCPErrorBars*>(plot->plottable(k));
-    if (bars == nullptr || bars->dataPlottable() == nullptr) continue;
-    QCPPlottableInterface1D* points = bars->dataPlottable()->interface1D();
-    for (int i = 0; i < std::min(bars->dataCount(), points->dataCount()); ++i) {
-      const QCPErrorBarsData& e = bars->data()->at(i);
-      const double key = points->dataMainKey(i), value = points->dataMainValue(i);
-      check(bars->dataPlottable()->coordsToPixels(key, value - e.errorMinus));
-      check(bars->dataPlottable()->coordsToPixels(key, value + e.errorPlus));
-    }
-  }
-  return outside;
-}
-
-// What is wrong with one plot as drawn at its size.
-QStringList PlotProblems(ui::PlotView* plot, const QString& where) {
-  QStringList out;
-  const QSize size = plot->size();
-  plot->layOutAt(size);
-  if (plot->isEmpty()) {
-    if (!plot->showsPlaceholder()) out << where + QStringLiteral(": empty axes, no placeholder");
-    return out;
-  }
-  if (const int n = ui::PointsUnderLegend(plot, size); n > 0) {
-    out << QStringLiteral("%1: %2 points under the legend").arg(where).arg(n);
-  }
-  plot->layOutAt(size);
-  if (const int n = PointsOutsideAxisRect(plot); n > 0) {
-    out << QStringLiteral("%1: %2 points outside the axis rect").arg(where).arg(n);
-  }
-  return out;
-}
-
-// What is wrong with one table as shown: a horizontal scroll bar, a header or cell text wider than
-// its column (what Qt would elide).
-QStringList TableProblems(QTableWidget* table, const QString& where) {
-  QStringList out;
-  if (table->horizontalScrollBar()->isVisible()) {
-    out << where + QStringLiteral(": horizontal scroll bar");
-  }
-  const QFontMetrics header(table->horizontalHeader()->font()), cell(table->font());
-  for (int c = 0; c < table->columnCount(); ++c) {
-    const int width = table->columnWidth(c);
-    if (const QTableWidgetItem* h = table->horizontalHeaderItem(c);
-        h != nullptr && header.horizontalAdvance(h->text()) + 6 > width) {
-      out << QStringLiteral("%1: header '%2' elided").arg(where, h->text());
-    }
-    for (int r = 0; r < table->rowCount(); ++r) {
-      const QTableWidgetItem* item = table->item(r, c);
-      if (item != nullptr && cell.horizontalAdvance(item->text()) + 6 > width) {
-        out << QStringLiteral("%1: cell '%2' elided").arg(where, item->text());
-      }
-    }
-  }
-  return out;
-}
-
-// Every visible plot and table of every tab of the window.
-QStringList WindowProblems(ui::MainWindow& w) {
-  QStringList out;
-  for (int t = 0; t < w.tabs()->count(); ++t) {
-    w.tabs()->setCurrentIndex(t);
-    QCoreApplication::processEvents();
-    const QString tab = w.tabs()->tabText(t);
-    QWidget* page = w.tabs()->widget(t);
-    int k = 0;
-    for (ui::PlotView* plot : page->findChildren<ui::PlotView*>()) {
-      if (plot->isVisible())
-        out << PlotProblems(plot, QStringLiteral("%1 plot %2").arg(tab).arg(k++));
-    }
-    for (QTableWidget* table : page->findChildren<QTableWidget*>()) {
-      if (table->isVisible())
-        out << TableProblems(table, tab + QStringLiteral(" ") + table->objectName());
-    }
-  }
-  return out;
-}
-
-}  // namespace
+using probecal::ui_test::PlotProblems;
+using probecal::ui_test::WindowProblems;
 
 class LayoutGeometryTest : public QObject {
   Q_OBJECT

@@ -20,15 +20,18 @@
 
 #include "probecal/core/file_io.hpp"
 
+#include "layout_checks.hpp"
 #include "probecal/calibration/calibration_file.hpp"
+#include "probecal/calibration/calibration_report.hpp"
 #include "probecal/calibration/probe_store.hpp"
 #include "probecal/calibration/sweep_plan.hpp"
 #include "probecal/calibration/synthetic_flight_files.hpp"
 #include "probecal/core/sim/synthetic_flight.hpp"
 #include "probecal/traverse/simulated_rig.hpp"
+#include "probecal/ui/calibration_report.hpp"
 #include "probecal/ui/fit_panel.hpp"
-#include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/flight_panel.hpp"
+#include "probecal/ui/live_trace_plot.hpp"
 #include "probecal/ui/main_window.hpp"
 #include "probecal/ui/plot_view.hpp"
 #include "probecal/ui/probe_library_panel.hpp"
@@ -94,6 +97,7 @@ class WorkstationTest : public QObject {
   void SweepPauseResumeFitStore() {
     const QString db = dir_.filePath(QStringLiteral("sweep.db"));
     ui::MainWindow w(db);
+    w.resize(1400, 900);
     w.show();
     OpenConnectHome(w);
     if (QTest::currentTestFailed()) return;
@@ -141,6 +145,10 @@ class WorkstationTest : public QObject {
     QVERIFY(result.validation.beta_deg.rmse < 0.2);
     Click(fit, "accept");
     QCOMPARE(fit->storedVersion(), 1);
+    // Issue 20: the Sweep panel with its 91 points and the Fit panel with its surfaces and error
+    // maps, at the default size: legends clear, points inside, tables readable.
+    const QStringList problems = ui_test::WindowProblems(w);
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
 
     auto store = calibration::ProbeStore::Open(db.toStdString());
     QVERIFY(store.has_value());
@@ -313,6 +321,7 @@ class WorkstationTest : public QObject {
   // versions in the Fit panel (polynomial, local), compare them, export each format.
   void ProbeLibraryImportFitCompareExport() {
     ui::MainWindow w(dir_.filePath(QStringLiteral("library.db")));
+    w.resize(1400, 900);
     w.show();
     ui::ProbeLibraryPanel* lib = w.libraryPanel();
     w.tabs()->setCurrentWidget(lib);
@@ -345,6 +354,23 @@ class WorkstationTest : public QObject {
     QVERIFY(lib->details().contains(QStringLiteral("95 held-out points")));
     QVERIFY(lib->compareVersions(1, 2).has_value());
     QVERIFY(lib->comparePlot()->plottableCount() == 1);
+    // Issue 20: every panel with a real calibration in it, and every plot of its report.
+    QStringList problems = ui_test::WindowProblems(w);
+    {
+      auto store =
+          calibration::ProbeStore::Open(dir_.filePath(QStringLiteral("library.db")).toStdString());
+      QVERIFY(store.has_value());
+      auto data = calibration::LoadCalibrationReport(*store, "Spock", 2);
+      QVERIFY2(data.has_value(), data ? "" : data.error().ToString().c_str());
+      const auto report = ui::BuildCalibrationReport(*data);
+      int k = 0;
+      for (const auto& plot : report->plotViews()) {
+        problems << ui_test::PlotProblems(plot.get(),
+                                          QStringLiteral("calibration report plot %1").arg(k++));
+      }
+      QVERIFY(k >= 4);
+    }
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
     for (const char* name : {"spock-v1.json", "spock-v1.csv", "spock-v1.mat"}) {
       const QString path = dir_.filePath(QString::fromLatin1(name));
       QVERIFY(lib->exportVersion(1, path).has_value());

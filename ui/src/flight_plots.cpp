@@ -180,8 +180,7 @@ void DrawWindProfile(PlotView* plot, const calibration::FlightAnalysis& a, Profi
     bars->setPen(QPen(kReference, 1.0));
     bars->setData({speed ? r.speed_sd_mps : r.direction_sd_deg});
   }
-  plot->xAxis->setLabel(speed ? QObject::tr("wind speed (m/s): mean, 1 sigma, its uncertainty")
-                              : QObject::tr("wind from (deg): mean, 1 sigma, its uncertainty"));
+  plot->xAxis->setLabel(speed ? QObject::tr("wind speed (m/s)") : QObject::tr("wind from (deg)"));
   plot->yAxis->setLabel(QString::fromStdString(a.height_label));
   plot->legend->setVisible(!a.profile_before.empty());
   plot->rescaleAxes();
