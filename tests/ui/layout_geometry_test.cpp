@@ -3,6 +3,7 @@
 // over a plotted point or segment, every point and error bar inside its axis rect, an empty plot
 // showing its placeholder (not empty axes), no table text elided, no horizontal scroll bar. The
 // flight is a short stepped flight with the paper's biases (three loiter levels, a sonic at 15 m).
+#include <QComboBox>
 #include <QCoreApplication>
 #include <QScrollBar>
 #include <QSignalSpy>
@@ -15,9 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "layout_checks.hpp"
+#include "probecal/calibration/probe_store.hpp"
 #include "probecal/calibration/synthetic_flight_files.hpp"
 #include "probecal/core/file_io.hpp"
 #include "probecal/core/sim/synthetic_flight.hpp"
+#include "probecal/ui/fit_panel.hpp"
 #include "probecal/ui/flight_panel.hpp"
 #include "probecal/ui/flight_report.hpp"
 #include "probecal/ui/legend_placement.hpp"
@@ -91,6 +94,23 @@ class LayoutGeometryTest : public QObject {
     }
     QVERIFY(k >= 5);
     QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
+  }
+
+  // Issue 20: the Fit panel starts on a probe of the library (it started empty while the Sweep
+  // panel preselected Kirk).
+  void Issue20FitPanelStartsOnALibraryProbe() {
+    const QString db = dir_.filePath(QStringLiteral("probes.db"));
+    {
+      auto store = calibration::ProbeStore::Open(db.toStdString());
+      QVERIFY(store.has_value());
+      calibration::ProbeRecord spock;
+      spock.name = "Spock";
+      QVERIFY(store->AddProbe(spock).has_value());
+    }
+    ui::MainWindow w(db);
+    const auto* box = w.fitPanel()->findChild<QComboBox*>(QStringLiteral("fit_probe"));
+    QVERIFY(box != nullptr);
+    QCOMPARE(box->currentText(), QStringLiteral("Spock"));
   }
 
  private:

@@ -440,23 +440,6 @@ class WorkstationTest : public QObject {
              qPrintable(w.rigPanel()->lastError()));
   }
 
-  // Issue 20: the Fit panel starts on a probe of the library (it started empty while the Sweep
-  // panel preselected Kirk).
-  void Issue20FitPanelStartsOnALibraryProbe() {
-    const QString db = dir_.filePath(QStringLiteral("probes.db"));
-    {
-      auto store = calibration::ProbeStore::Open(db.toStdString());
-      QVERIFY(store.has_value());
-      calibration::ProbeRecord spock;
-      spock.name = "Spock";
-      QVERIFY(store->AddProbe(spock).has_value());
-    }
-    ui::MainWindow w(db);
-    const auto* box = w.fitPanel()->findChild<QComboBox*>(QStringLiteral("fit_probe"));
-    QVERIFY(box != nullptr);
-    QCOMPARE(box->currentText(), QStringLiteral("Spock"));
-  }
-
  private:
   QTemporaryDir dir_;
 };
