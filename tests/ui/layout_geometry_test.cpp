@@ -86,6 +86,15 @@ class LayoutGeometryTest : public QObject {
     QVERIFY(a.reference_wind && a.reference_wind->height_m);
     QCOMPARE(*a.reference_wind->height_m, 15.0);
 
+    // The clock offsets with their uncertainties and the reference's lag (issue 24) in the panel.
+    QCOMPARE(panel->offsetTable()->rowCount(), static_cast<int>(a.aligned.offsets.size()));
+    QVERIFY(panel->offsetTable()->rowCount() >= 2);
+    QVERIFY(panel->offsetTable()->item(0, 0)->toolTip().size() > 5);  // the signals tied
+    const auto probe =
+        panel->offsetTable()->findItems(QStringLiteral("probe_daq"), Qt::MatchExactly);
+    QCOMPARE(probe.size(), 1);
+    const QString lag = panel->offsetTable()->item(probe[0]->row(), 5)->text();
+    QVERIFY2(lag.contains(QStringLiteral("±")), qPrintable(lag));
     QStringList problems = WindowProblems(w);
     const auto report = ui::BuildFlightReport(a);
     int k = 0;

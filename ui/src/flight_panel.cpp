@@ -22,7 +22,12 @@
 namespace probecal::ui {
 namespace {
 
-void Fill(QTableWidget* table, const QList<QStringList>& rows) {
+// `tooltip_column`: a column of long texts shown as the tooltip of each row's first cell instead.
+void Fill(QTableWidget* table, QList<QStringList> rows, int tooltip_column = -1) {
+  QStringList tips;
+  if (tooltip_column >= 0) {
+    for (QStringList& row : rows) tips << row.takeAt(tooltip_column);
+  }
   table->clear();
   table->setRowCount(static_cast<int>(rows.size()) - 1);
   table->setColumnCount(rows.isEmpty() ? 0 : static_cast<int>(rows[0].size()));
@@ -30,7 +35,9 @@ void Fill(QTableWidget* table, const QList<QStringList>& rows) {
   table->setHorizontalHeaderLabels(rows[0]);
   for (int r = 1; r < rows.size(); ++r) {
     for (int c = 0; c < rows[r].size(); ++c) {
-      table->setItem(r - 1, c, new QTableWidgetItem(rows[r][c]));
+      auto* item = new QTableWidgetItem(rows[r][c]);
+      if (c == 0 && !tips.isEmpty()) item->setToolTip(tips[r]);
+      table->setItem(r - 1, c, item);
     }
   }
   WidenToContents(table);  // every column and header readable (issue 20)
@@ -71,6 +78,10 @@ FlightPanel::FlightPanel(QWidget* parent) : QWidget(parent) {
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1000);
   left->addWidget(progress_);
+  left->addWidget(new QLabel(tr("Clock offsets (stream + offset = autopilot clock)"), this));
+  offsets_ = NewTable(this);
+  offsets_->setObjectName(QStringLiteral("offset_table"));
+  left->addWidget(offsets_);
   left->addWidget(new QLabel(tr("Biases (corrected = measured + delta)"), this));
   biases_ = NewTable(this);
   biases_->setObjectName(QStringLiteral("bias_table"));
@@ -181,6 +192,7 @@ void FlightPanel::OnDone() {
 }
 
 void FlightPanel::Show(const calibration::FlightAnalysis& a) {
+  Fill(offsets_, OffsetTableRows(a), 6);  // the signals tied: the stream's tooltip
   Fill(biases_, BiasTableRows(a));
   Fill(reference_, ReferenceTableRows(a));
   DrawAlignedStreams(streams_, a);
@@ -201,6 +213,12 @@ void FlightPanel::Show(const calibration::FlightAnalysis& a) {
     text += tr("; orbit peak %1 dB lower after the correction")
                 .arg(a.correction->orbit_peak->drop_db, 0, 'f', 1);
   }
+  // What the alignment and the correction warn about (issue 24), then the evidence's notes.
+  std::vector<std::string> warnings = a.aligned.warnings;
+  if (a.correction) {
+    warnings.insert(warnings.end(), a.correction->warnings.begin(), a.correction->warnings.end());
+  }
+  for (const auto& w : warnings) text += tr("\nwarning: ") + QString::fromStdString(w);
   for (const auto& n : a.notes) text += QStringLiteral("\n") + QString::fromStdString(n);
   last_error_.clear();
   message_->setText(text);

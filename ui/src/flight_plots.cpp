@@ -221,6 +221,27 @@ QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a) {
   return rows;
 }
 
+QList<QStringList> OffsetTableRows(const calibration::FlightAnalysis& a) {
+  QList<QStringList> rows{{QObject::tr("stream"), QObject::tr("method"), QObject::tr("offset (s)"),
+                           QObject::tr("1 sigma (ms)"), QObject::tr("drift (ppm)"),
+                           QObject::tr("reference lag (s)"), QObject::tr("signals")}};
+  for (const auto& o : a.aligned.offsets) {
+    const bool utc = std::abs(o.offset_s) > 1e6;  // to Unix time: printed as such
+    QString lag = QStringLiteral("-");
+    if (std::isfinite(o.reference_time_constant_s)) {
+      lag = Num(o.reference_time_constant_s, 3);
+      if (std::isfinite(o.reference_time_constant_uncertainty_s)) {
+        lag += QStringLiteral(" ± ") + Num(o.reference_time_constant_uncertainty_s, 3);
+      }
+    }
+    rows.push_back({QString::fromStdString(o.stream), QString::fromStdString(o.method),
+                    utc ? QString::number(o.offset_s, 'f', 3) : Num(o.offset_s, 4),
+                    Num(1e3 * o.uncertainty_s, 2), Num(o.drift_ppm, 1), lag,
+                    QString::fromStdString(o.signals)});
+  }
+  return rows;
+}
+
 QList<QStringList> ReferenceTableRows(const calibration::FlightAnalysis& a) {
   QList<QStringList> rows{{QObject::tr("vs ground reference"), QObject::tr("pairs"),
                            QObject::tr("speed diff (m/s)"), QObject::tr("speed sd"),

@@ -38,16 +38,7 @@ std::unique_ptr<ReportWriter> BuildFlightReport(const calibration::FlightAnalysi
                             : QStringLiteral("version ") + Str(a.calibration.version),
                         Str(a.calibration.source), Str(a.config.source.string())));
   r->heading(QStringLiteral("Time alignment"));
-  QList<QStringList> offsets{{QStringLiteral("stream"), QStringLiteral("method"),
-                              QStringLiteral("offset (s)"), QStringLiteral("1 sigma (ms)"),
-                              QStringLiteral("drift (ppm)"), QStringLiteral("signals")}};
-  for (const auto& o : a.aligned.offsets) {
-    const bool utc = std::abs(o.offset_s) > 1e6;  // to Unix time: printed as such
-    offsets.push_back({Str(o.stream), Str(o.method),
-                       utc ? QString::number(o.offset_s, 'f', 3) : Num(o.offset_s, 4),
-                       Num(1e3 * o.uncertainty_s, 2), Num(o.drift_ppm, 1), Str(o.signals)});
-  }
-  r->table(offsets, {0.1, 0.09, 0.16, 0.09, 0.09, 0.47});
+  r->table(OffsetTableRows(a), {0.1, 0.09, 0.14, 0.09, 0.08, 0.12, 0.38});
   for (const std::string& w : a.aligned.warnings)
     r->paragraph(QStringLiteral("Warning: ") + Str(w));
 

@@ -125,22 +125,32 @@ void ReportWriter::table(const QList<QStringList>& rows, const std::vector<doubl
   const std::vector<int> w = ColumnWidths(rows, columns, widths);
   std::vector<int> x(static_cast<std::size_t>(columns) + 1, kMargin);
   for (int c = 0; c < columns; ++c) x[c + 1] = x[c] + w[static_cast<std::size_t>(c)];
+  // A column of numbers ("-" for none, "x ± s" allowed) is right-aligned, header included; the
+  // first column and columns of text read from the left.
+  std::vector<bool> numbers(static_cast<std::size_t>(columns), true);
+  numbers[0] = false;
+  for (int r = 1; r < rows.size(); ++r) {
+    for (int c = 1; c < rows[r].size() && c < columns; ++c) {
+      const QString first = rows[r][c].section(QLatin1Char(' '), 0, 0);
+      bool ok = first == QStringLiteral("-");
+      if (!ok) first.toDouble(&ok);
+      if (!ok) numbers[static_cast<std::size_t>(c)] = false;
+    }
+  }
   for (int r = 0; r < rows.size(); ++r) {
     const QStringList row = rows[r];
     const bool header = r == 0;
     // A row as tall as its tallest wrapped cell.
     const QFontMetrics metrics(Font(8, header));
     int height = kRow;
-    std::vector<bool> wraps(static_cast<std::size_t>(columns), false);
     for (int c = 0; c < row.size() && c < columns; ++c) {
-      wraps[static_cast<std::size_t>(c)] = metrics.horizontalAdvance(row[c]) > x[c + 1] - x[c] - 6;
       const QRect box =
           metrics.boundingRect(QRect(0, 0, x[c + 1] - x[c] - 6, 10000), Qt::TextWordWrap, row[c]);
       height = std::max(height, box.height() + 4);
     }
     Reserve(height + (header ? 4 : 0));
     const int y = y_;
-    pages_.back().push_back([row, y, x, header, height, wraps](QCPPainter& p) {
+    pages_.back().push_back([row, y, x, header, height, numbers](QCPPainter& p) {
       p.setFont(Font(8, header));
       p.setPen(Qt::black);
       if (header) {
@@ -148,8 +158,7 @@ void ReportWriter::table(const QList<QStringList>& rows, const std::vector<doubl
       }
       for (int c = 0; c < row.size() && c + 1 < static_cast<int>(x.size()); ++c) {
         const int width = x[c + 1] - x[c] - 6;
-        // (Numbers right-aligned; the first column and text that wraps read from the left.)
-        const bool left = c == 0 || wraps[static_cast<std::size_t>(c)];
+        const bool left = !numbers[static_cast<std::size_t>(c)];
         p.drawText(QRect(x[c] + 3, y, width, height),
                    (left ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter | Qt::TextWordWrap,
                    row[c]);

@@ -1,6 +1,7 @@
 // The Flight panel: open a flight configuration; the flight is processed off the UI thread
 // (load, align, wind, the bias correction of paper 000; progress bar, cooperative cancel), then
-// the aligned streams, the wind before and after the correction, the spectra, the wind speed and
+// the clock offsets with their uncertainties and the reference lag found, the aligned
+// streams, the wind before and after the correction, the spectra, the wind speed and
 // direction profiles of the loiter levels, the Delta-epsilon table with its uncertainties and the
 // ground-reference comparison.
 #pragma once
@@ -46,6 +47,7 @@ class FlightPanel : public QWidget {
   [[nodiscard]] const FlightOutcome& outcome() const { return outcome_; }
   [[nodiscard]] QString lastError() const { return last_error_; }
   [[nodiscard]] QTableWidget* biasTable() const { return biases_; }
+  [[nodiscard]] QTableWidget* offsetTable() const { return offsets_; }
 
  Q_SIGNALS:
   void processingFinished(bool ok);
@@ -62,6 +64,7 @@ class FlightPanel : public QWidget {
   QPushButton* cancel_;
   QProgressBar* progress_;
   QLabel* message_;
+  QTableWidget* offsets_;
   QTableWidget* biases_;
   QTableWidget* reference_;
   PlotView* streams_;

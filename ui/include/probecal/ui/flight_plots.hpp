@@ -25,6 +25,9 @@ enum class ProfileQuantity { kSpeed, kDirection };
 void DrawWindProfile(PlotView* plot, const calibration::FlightAnalysis& a, ProfileQuantity what);
 // Rows of the Delta-epsilon table (header first): parameter, estimate, uncertainty.
 QList<QStringList> BiasTableRows(const calibration::FlightAnalysis& a);
+// Rows of the clock offsets of the alignment (header first): stream, method, offset, its 1 sigma,
+// drift, the reference's lag found (probe against the autopilot airspeed), and the signals tied.
+QList<QStringList> OffsetTableRows(const calibration::FlightAnalysis& a);
 // Rows of the ground-reference comparison (header first), before and after.
 QList<QStringList> ReferenceTableRows(const calibration::FlightAnalysis& a);
 
