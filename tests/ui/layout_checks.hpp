@@ -20,9 +20,11 @@ namespace probecal::ui_test {
 
 using namespace probecal;
 
-// Points (and error-bar ends) of the visible graphs outside the axis rect, in pixels.
+// Points (and error-bar ends) of the visible graphs outside the axis rect, in pixels. A marker
+// (a graph drawn as points) must sit wholly inside, not cut by the frame; a trace may touch it.
 inline int PointsOutsideAxisRect(ui::PlotView* plot) {
-  const QRectF area = QRectF(plot->axisRect()->rect()).adjusted(-1.5, -1.5, 1.5, 1.5);
+  const QRectF rect = QRectF(plot->axisRect()->rect());
+  const QRectF area = rect.adjusted(-1.5, -1.5, 1.5, 1.5);
   int outside = 0;
   const auto check = [&](const QPointF& p) {
     if (std::isfinite(p.x()) && std::isfinite(p.y()) && !area.contains(p)) ++outside;
@@ -30,7 +32,14 @@ inline int PointsOutsideAxisRect(ui::PlotView* plot) {
   for (int g = 0; g < plot->graphCount(); ++g) {
     QCPGraph* graph = plot->graph(g);
     if (!graph->visible()) continue;
-    for (const QCPGraphData& d : *graph->data()) check(graph->coordsToPixels(d.key, d.value));
+    const double r = graph->lineStyle() == QCPGraph::lsNone
+                         ? 0.5 * graph->scatterStyle().size() - 0.5  // the marker's radius
+                         : -1.5;
+    const QRectF inside = rect.adjusted(r, r, -r, -r);
+    for (const QCPGraphData& d : *graph->data()) {
+      const QPointF p = graph->coordsToPixels(d.key, d.value);
+      if (std::isfinite(p.x()) && std::isfinite(p.y()) && !inside.contains(p)) ++outside;
+    }
   }
   for (int k = 0; k < plot->plottableCount(); ++k) {
     auto* bars = qobject_cast<QCPErrorBars*>(plot->plottable(k));

@@ -51,6 +51,7 @@ void Finish(PlotView* plot, const QString& x, const QString& y) {
   plot->yAxis->setLabel(y);
   plot->legend->setVisible(true);
   plot->rescaleAxes();
+  plot->padForMarkers();  // the ground reference's markers whole
   PlaceLegendClear(plot);
   plot->replot();
 }

@@ -91,6 +91,18 @@ void PlotView::draw(QCPPainter* painter) {
                     placeholder_);
 }
 
+void PlotView::padForMarkers(double fraction) {
+  bool markers = false;
+  for (int g = 0; g < graphCount(); ++g) {
+    markers = markers || (graph(g)->visible() && graph(g)->lineStyle() == QCPGraph::lsNone &&
+                          !graph(g)->data()->isEmpty());
+  }
+  if (!markers) return;
+  for (QCPAxis* axis : {xAxis, yAxis}) {
+    if (axis->scaleType() == QCPAxis::stLinear) axis->scaleRange(1.0 + 2.0 * fraction);
+  }
+}
+
 void PlotView::resizeEvent(QResizeEvent* event) {
   QCustomPlot::resizeEvent(event);
   if (property(kPlaceLegendProperty).toBool() && !showsPlaceholder()) {

@@ -71,6 +71,7 @@ void SweepPanel::AddMeasuredPoint(const calibration::SweepPoint& p) {
   if (std::isfinite(c.cp_yaw) && std::isfinite(c.cp_pitch)) {
     spider_->graph(0)->addData(c.cp_yaw, c.cp_pitch);
     spider_->rescaleAxes();
+    spider_->padForMarkers();
     spider_->replot(QCustomPlot::rpQueuedReplot);
   }
 }

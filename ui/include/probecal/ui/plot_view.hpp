@@ -30,6 +30,9 @@ class PlotView : public QCustomPlot {
   // Lays the plot out (axes, margins, legend) at `size` as a draw at that size would, without
   // drawing (invalid: the current viewport), so that geometry can be read before the draw.
   void layOutAt(QSize size);
+  // Widens each linear axis by `fraction` of its range at both ends when a graph is drawn as
+  // markers, so that none is cut by the frame (after rescaleAxes).
+  void padForMarkers(double fraction = 0.04);
   // What an empty plot says instead of its axes; shown while no plottable holds data.
   void setPlaceholder(const QString& text) { placeholder_ = text; }
   [[nodiscard]] QString placeholder() const { return placeholder_; }
