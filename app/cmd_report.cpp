@@ -25,7 +25,7 @@ constexpr const char* kReportUsage =
     "                                   [--png PAGE.png [--page N]]\n"
     "       probecal report flight --config FLIGHT.json -o REPORT.pdf [--no-correct] [--db "
     "LIB.db]\n"
-    "                                   [--png PAGE.png [--page N]]\n";
+    "                                   [--heights ground|ellipsoid] [--png PAGE.png [--page N]]\n";
 
 void AddPngOptions(QCommandLineParser& parser) {
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
@@ -104,6 +104,11 @@ int ReportFlight(const QStringList& arguments) {
   parser.addOption({QStringLiteral("config"), QStringLiteral("Flight configuration."),
                     QStringLiteral("FLIGHT.json")});
   parser.addOption({QStringLiteral("no-correct"), QStringLiteral("Skip the bias correction.")});
+  parser.addOption({QStringLiteral("heights"),
+                    QStringLiteral("Height axis of the profiles: ground (above the site's ground "
+                                   "altitude in FLIGHT.json; the ellipsoid when it gives none) or "
+                                   "ellipsoid (WGS-84, the INS's datum)."),
+                    QStringLiteral("ground|ellipsoid"), QStringLiteral("ground")});
   parser.addOption(
       {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
   AddPngOptions(parser);
@@ -126,6 +131,13 @@ int ReportFlight(const QStringList& arguments) {
   }
   calibration::FlightAnalysisOptions options;
   options.correct = !parser.isSet(QStringLiteral("no-correct"));
+  const QString heights = parser.value(QStringLiteral("heights"));
+  if (heights != QStringLiteral("ground") && heights != QStringLiteral("ellipsoid")) {
+    return FailUsage("report",
+                     QStringLiteral("--heights wants ground or ellipsoid, not '%1'").arg(heights));
+  }
+  options.height_datum = heights == QStringLiteral("ground") ? calibration::HeightDatum::kGround
+                                                             : calibration::HeightDatum::kEllipsoid;
   options.default_database =
       parser.isSet(QStringLiteral("db"))
           ? std::filesystem::path(parser.value(QStringLiteral("db")).toStdString())

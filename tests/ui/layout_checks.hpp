@@ -4,6 +4,7 @@
 // text elided, no horizontal scroll bar. Each returns what is wrong, named, for QVERIFY2.
 #pragma once
 
+#include <QAbstractScrollArea>
 #include <QCoreApplication>
 #include <QFontMetrics>
 #include <QScrollBar>
@@ -121,6 +122,15 @@ inline QStringList WindowProblems(ui::MainWindow& w) {
     for (QTableWidget* table : page->findChildren<QTableWidget*>()) {
       if (table->isVisible())
         out << TableProblems(table, tab + QStringLiteral(" ") + table->objectName());
+    }
+    // Lists, text views and the rest: no horizontal scrolling either (tables named above).
+    for (QAbstractScrollArea* area : page->findChildren<QAbstractScrollArea*>()) {
+      if (area->isVisible() && qobject_cast<QTableWidget*>(area) == nullptr &&
+          qobject_cast<QCustomPlot*>(area) == nullptr && area->horizontalScrollBar()->isVisible()) {
+        out << QStringLiteral("%1 %2 (%3): horizontal scroll bar")
+                   .arg(tab, area->objectName(),
+                        QString::fromLatin1(area->metaObject()->className()));
+      }
     }
   }
   return out;
