@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "bias_test_flight.hpp"
 #include "probecal/core/bias/bias_problem.hpp"
@@ -109,6 +111,62 @@ TEST(BiasObjectives, HighPassRemovesSlowSignalsAndKeepsFastOnes) {
   }
   EXPECT_LT(std::sqrt(slow / 3000.0), 0.08);  // the 25 s orbit signal is gone
   EXPECT_GT(fast / 3000.0, 0.8 * 0.125);      // the 5 Hz motion stays (power 0.125)
+}
+
+}  // namespace
+}  // namespace probecal::bias
+
+namespace probecal::bias {
+namespace {
+
+// Issue 24: the standard error of a conditioned difference (Eq. 14) is that of the difference,
+// not of the two sides' means added as if independent: air slower than an orbit (here the levels
+// of a stepped flight and a slow common eddy) moves both sides together and cancels. Over 60
+// seeds the reported error follows the scatter of the difference itself, conservative by up to
+// ~2.2 here (an eddy of about a half orbit makes adjacent batches' differences correlate
+// negatively, which disjoint batches of two orbits do not see).
+TEST(ConditionedDifference, StandardErrorIsTheDifferencesNotTheSides) {
+  constexpr std::size_t kHalfOrbit = 280, kN = 64 * kHalfOrbit;  // 896 s at 20 Hz, 28 s orbits
+  std::vector<double> differences, errors;
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    Conditioning c;
+    c.side.resize(kN);
+    std::vector<double> x(kN), flat(kN);  // flat: the same air without the levels
+    double eddy = 0.0;
+    const double keep = std::exp(-1.0 / (20.0 * 20.0));  // 20 s correlation
+    double sum[2] = {0, 0}, count[2] = {0, 0};
+    for (std::size_t i = 0; i < kN; ++i) {
+      c.side[i] = static_cast<std::uint8_t>((i / kHalfOrbit) % 2);
+      eddy = keep * eddy + std::sqrt(1.0 - keep * keep) * 0.5 * gauss(rng);
+      // Levels changing between orbits (else their step shows in the sides' sampling).
+      const double level = i < 22 * kHalfOrbit ? 0.0 : (i < 44 * kHalfOrbit ? 1.0 : -0.5);
+      flat[i] = eddy + 0.3 * gauss(rng) + (c.side[i] == 1 ? 0.2 : 0.0);
+      x[i] = level + flat[i];
+      sum[c.side[i]] += x[i];
+      count[c.side[i]] += 1.0;
+    }
+    differences.push_back(sum[1] / count[1] - sum[0] / count[0]);
+    errors.push_back(ConditionedDifferenceStandardError(x, c, 400));
+    ASSERT_TRUE(std::isfinite(errors.back()));
+    // The levels, the same for both sides, leave the error as it is.
+    EXPECT_NEAR(errors.back(), ConditionedDifferenceStandardError(flat, c, 400),
+                0.05 * errors.back());
+  }
+  double mean = 0.0, ss = 0.0, reported = 0.0;
+  for (double d : differences) mean += d / 60.0;
+  for (double d : differences) ss += (d - mean) * (d - mean);
+  for (double e : errors) reported += e / 60.0;
+  const double scatter = std::sqrt(ss / 59.0);
+  EXPECT_NEAR(mean, 0.2, 3.0 * scatter / std::sqrt(60.0));
+  EXPECT_GT(reported, 0.7 * scatter) << "scatter " << scatter;
+  EXPECT_LT(reported, 2.5 * scatter) << "scatter " << scatter;
+  // A batch shorter than two orbits holds one side: the batches grow to two cycles.
+  Conditioning one_side;
+  one_side.side.assign(kN, 1);
+  EXPECT_TRUE(
+      std::isnan(ConditionedDifferenceStandardError(std::vector<double>(kN, 1.0), one_side, 400)));
 }
 
 }  // namespace

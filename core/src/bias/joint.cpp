@@ -300,10 +300,18 @@ Weights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned) {
   out.vertical = inverse(standard_error(w.up, nullptr, 0, t_up));
   if (conditioned) {
     const auto& side = eval.conditioning().side;
+    // The smaller of two estimates of a conditioned difference's noise (issue 24): the two sides'
+    // batch errors in quadrature, and the difference's own batches (each of two orbits: its "+"
+    // mean minus its "-" mean). Air slower than an orbit, and a stepped flight's levels, move both
+    // sides together and cancel in the second; the first counted them twice (a 2.1 deg dgamma
+    // held "at 2.4 sigma" on a stepped flight, 0.3-0.5 m/s left in the wind). Where the air is
+    // steady the two agree within their scatter (ten-odd batches: ~25 %).
     const auto pooled = [&](const std::vector<double>& v, double integral_s) {
       const double a = standard_error(v, &side, 1, integral_s);
       const double b = standard_error(v, &side, 0, integral_s);
-      return std::sqrt(a * a + b * b);
+      const double sides = std::sqrt(a * a + b * b);
+      const double d = ConditionedDifferenceStandardError(v, eval.conditioning(), batch);
+      return std::isfinite(d) && !(sides <= d) ? d : sides;
     };
     out.delta_u = inverse(pooled(w.east, t_east));
     out.delta_v = inverse(pooled(w.north, t_north));

@@ -84,6 +84,44 @@ ConditionedMeans ConditionedObjective(const SegmentWind& wind, const Conditionin
   return out;
 }
 
+double ConditionedDifferenceStandardError(std::span<const double> x, const Conditioning& c,
+                                          std::size_t min_batch) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = std::min(x.size(), c.side.size());
+  // The sides' cycle: twice the mean run of one side.
+  std::size_t runs = 0, counted = 0;
+  std::uint8_t last = 2;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (c.side[i] == 2) continue;
+    ++counted;
+    if (c.side[i] != last) ++runs, last = c.side[i];
+  }
+  if (runs < 2) return nan;
+  const std::size_t cycle = 2 * counted / runs;
+  const std::size_t batch = std::max(min_batch, 2 * cycle);
+  std::vector<double> d;
+  for (std::size_t start = 0; start + batch <= n; start += batch) {
+    double sum[2] = {0.0, 0.0}, count[2] = {0.0, 0.0};
+    for (std::size_t i = start; i < start + batch; ++i) {
+      if (c.side[i] > 1 || !std::isfinite(x[i])) continue;
+      sum[c.side[i]] += x[i];
+      count[c.side[i]] += 1.0;
+    }
+    // Both sides well sampled (a tenth of the batch each).
+    const double least = 0.1 * static_cast<double>(batch);
+    if (count[0] < least || count[1] < least) continue;
+    d.push_back(sum[1] / count[1] - sum[0] / count[0]);
+  }
+  if (d.size() < 4) return nan;
+  double mean = 0.0;
+  for (double v : d) mean += v;
+  mean /= static_cast<double>(d.size());
+  double ss = 0.0;
+  for (double v : d) ss += (v - mean) * (v - mean);
+  const double k = static_cast<double>(d.size());
+  return std::sqrt(ss / (k - 1.0) / k);
+}
+
 double VarianceObjective(const SegmentWind& wind) {
   double s[2] = {0.0, 0.0}, s2[2] = {0.0, 0.0};
   std::size_t n = 0;

@@ -36,6 +36,15 @@ struct ConditionedMeans {
 };
 ConditionedMeans ConditionedObjective(const SegmentWind& wind, const Conditioning& c);
 
+// The standard error of mean(x | "+") - mean(x | "-") (one of Eq. 14's differences) from disjoint
+// time batches of at least `min_batch` samples and two cycles of the sides: each batch's own
+// difference. Air that varies slower than an orbit (eddies larger than the circle, the levels of
+// a stepped flight) moves both sides' means together and cancels in the difference; the sides'
+// standard errors added in quadrature counted it twice. NaN with fewer than 4 batches that hold
+// both sides.
+double ConditionedDifferenceStandardError(std::span<const double> x, const Conditioning& c,
+                                          std::size_t min_batch);
+
 double VarianceObjective(const SegmentWind& wind);  // Eq. 15
 double MeanVertical(const SegmentWind& wind);       // <W> of Eq. 16
 
