@@ -58,11 +58,11 @@ TEST(FlightConfig, SiteGivesTheGroundAndTheReferenceHeight) {
   ASSERT_TRUE(none) << none.error().ToString();
   EXPECT_FALSE(none->site.ground_altitude_m);
   EXPECT_FALSE(none->site.reference_height_m);
-  auto c = ParseFlightConfig(
-      Replace(kMinimal, "\"output_rate_hz\": 100",
-              "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": 362.5, "
-              "\"reference_height_m\": 10}"),
-      "/d/flight.json");
+  auto c =
+      ParseFlightConfig(Replace(kMinimal, "\"output_rate_hz\": 100",
+                                "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": 362.5, "
+                                "\"reference_height_m\": 10}"),
+                        "/d/flight.json");
   ASSERT_TRUE(c) << c.error().ToString();
   EXPECT_EQ(c->site.ground_altitude_m, 362.5);
   EXPECT_EQ(c->site.reference_height_m, 10.0);
@@ -103,8 +103,7 @@ TEST(FlightConfig, BadMembersAreNamedInTheError) {
        "site: expected an object"},
       {"\"output_rate_hz\": 100", "\"output_rate_hz\": 100, \"site\": {\"ground_m\": 3}",
        "site.ground_m: unknown member"},
-      {"\"output_rate_hz\": 100",
-       "\"output_rate_hz\": 100, \"site\": {\"reference_height_m\": -2}",
+      {"\"output_rate_hz\": 100", "\"output_rate_hz\": 100, \"site\": {\"reference_height_m\": -2}",
        "site.reference_height_m"},
       {"\"output_rate_hz\": 100",
        "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": \"high\"}",
