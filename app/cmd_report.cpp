@@ -25,7 +25,8 @@ constexpr const char* kReportUsage =
     "                                   [--png PAGE.png [--page N]]\n"
     "       probecal report flight --config FLIGHT.json -o REPORT.pdf [--no-correct] [--db "
     "LIB.db]\n"
-    "                                   [--heights ground|ellipsoid] [--png PAGE.png [--page N]]\n";
+    "                                   [--heights ground|msl|ellipsoid] [--png PAGE.png [--page "
+    "N]]\n";
 
 void AddPngOptions(QCommandLineParser& parser) {
   parser.addOption({{QStringLiteral("o"), QStringLiteral("output")},
@@ -106,9 +107,10 @@ int ReportFlight(const QStringList& arguments) {
   parser.addOption({QStringLiteral("no-correct"), QStringLiteral("Skip the bias correction.")});
   parser.addOption({QStringLiteral("heights"),
                     QStringLiteral("Height axis of the profiles: ground (above the site's ground "
-                                   "altitude in FLIGHT.json; the ellipsoid when it gives none) or "
-                                   "ellipsoid (WGS-84, the INS's datum)."),
-                    QStringLiteral("ground|ellipsoid"), QStringLiteral("ground")});
+                                   "altitude in FLIGHT.json; the ellipsoid when it gives none), "
+                                   "msl (with the site's geoid_undulation_m) or ellipsoid "
+                                   "(WGS-84, the INS's datum)."),
+                    QStringLiteral("ground|msl|ellipsoid"), QStringLiteral("ground")});
   parser.addOption(
       {QStringLiteral("progress"), QStringLiteral("Progress line even without a tty.")});
   AddPngOptions(parser);
@@ -132,12 +134,17 @@ int ReportFlight(const QStringList& arguments) {
   calibration::FlightAnalysisOptions options;
   options.correct = !parser.isSet(QStringLiteral("no-correct"));
   const QString heights = parser.value(QStringLiteral("heights"));
-  if (heights != QStringLiteral("ground") && heights != QStringLiteral("ellipsoid")) {
-    return FailUsage("report",
-                     QStringLiteral("--heights wants ground or ellipsoid, not '%1'").arg(heights));
+  if (heights == QStringLiteral("ground")) {
+    options.height_datum = calibration::HeightDatum::kGround;
+  } else if (heights == QStringLiteral("msl")) {
+    options.height_datum = calibration::HeightDatum::kMsl;
+  } else if (heights == QStringLiteral("ellipsoid")) {
+    options.height_datum = calibration::HeightDatum::kEllipsoid;
+  } else {
+    return FailUsage(
+        "report",
+        QStringLiteral("--heights wants ground, msl or ellipsoid, not '%1'").arg(heights));
   }
-  options.height_datum = heights == QStringLiteral("ground") ? calibration::HeightDatum::kGround
-                                                             : calibration::HeightDatum::kEllipsoid;
   options.default_database =
       parser.isSet(QStringLiteral("db"))
           ? std::filesystem::path(parser.value(QStringLiteral("db")).toStdString())

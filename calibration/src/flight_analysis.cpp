@@ -57,12 +57,23 @@ std::vector<profile::LevelWind> LevelWinds(const flight::WindSeries& wind, doubl
   return out;
 }
 
-// The datum of the height axis and its label.
-void HeightAxis(const flight::FlightConfig& c, HeightDatum datum, FlightAnalysis& a) {
+// The datum of the height axis and its label; MSL without the geoid's undulation is an error.
+Status HeightAxis(const flight::FlightConfig& c, HeightDatum datum, FlightAnalysis& a) {
   if (datum == HeightDatum::kGround && c.site.ground_altitude_m) {
     a.height_datum_m = *c.site.ground_altitude_m;
     a.height_label = "height above ground (m)";
-    return;
+    return {};
+  }
+  if (datum == HeightDatum::kMsl) {
+    if (!c.site.geoid_undulation_m) {
+      return std::unexpected(Error{ErrorCode::kInvalidArgument,
+                                   "site.geoid_undulation_m: heights above MSL need the geoid's "
+                                   "undulation at the site (N, EGM96/EGM2008)",
+                                   c.source.string(), 0, -1});
+    }
+    a.height_datum_m = *c.site.geoid_undulation_m;
+    a.height_label = "height above MSL (m)";
+    return {};
   }
   a.height_datum_m = 0.0;
   a.height_label = "height above the WGS-84 ellipsoid (m)";
@@ -71,6 +82,7 @@ void HeightAxis(const flight::FlightConfig& c, HeightDatum datum, FlightAnalysis
         "heights are above the WGS-84 ellipsoid (the INS's datum): give site.ground_altitude_m "
         "in the flight configuration for heights above ground");
   }
+  return {};
 }
 
 // The sonic's mean wind and spread over the flight's time span, at its height when known.
@@ -174,7 +186,9 @@ Result<FlightAnalysis> AnalyseFlight(const std::filesystem::path& config_path,
   a.before = std::move(before->wind);
   const double rate = a.aligned.output_rate_hz;
   SpeedSpectrum(a.before, options, rate, a.spectrum_before, a.notes, "before");
-  HeightAxis(a.config, options.height_datum, a);
+  if (auto ok = HeightAxis(a.config, options.height_datum, a); !ok) {
+    return std::unexpected(ok.error());
+  }
   std::vector<profile::Level> levels;
   if (a.before.size() > 0) {
     auto found = profile::FindLevels(a.before.time_unix_s, a.before.altitude_m);

@@ -261,9 +261,11 @@ Status ReadMounting(const Reader& rd, const json& doc, std::array<double, 3>& ou
 Status ReadSite(const Reader& rd, const json& doc, FlightSite& out) {
   if (!doc.contains("site")) return {};
   const json& s = doc["site"];
-  PROBECAL_TRY(rd.OnlyKnown(s, "site", {"ground_altitude_m", "reference_height_m"}));
+  PROBECAL_TRY(
+      rd.OnlyKnown(s, "site", {"ground_altitude_m", "reference_height_m", "geoid_undulation_m"}));
   for (auto [key, slot] : {std::pair{"ground_altitude_m", &out.ground_altitude_m},
-                           std::pair{"reference_height_m", &out.reference_height_m}}) {
+                           std::pair{"reference_height_m", &out.reference_height_m},
+                           std::pair{"geoid_undulation_m", &out.geoid_undulation_m}}) {
     if (!s.contains(key)) continue;
     double v = 0.0;
     PROBECAL_TRY(rd.Read(s, "site", key, v));
@@ -325,6 +327,10 @@ Status FlightConfig::Validate() const {
   if (site.reference_height_m &&
       !(*site.reference_height_m >= 0.0 && *site.reference_height_m <= 1000.0)) {
     return fail("site.reference_height_m: metres above ground within 0..1000");
+  }
+  if (site.geoid_undulation_m &&
+      !(*site.geoid_undulation_m >= -120.0 && *site.geoid_undulation_m <= 100.0)) {
+    return fail("site.geoid_undulation_m: the geoid above the ellipsoid, -120..100 m on Earth");
   }
   return {};
 }

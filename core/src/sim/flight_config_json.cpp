@@ -36,7 +36,8 @@ nlohmann::json FlightConfigJson(const SyntheticFlight& flight, const SyntheticFl
       // the sonic mast's height.
       {"site",
        {{"ground_altitude_m", o.trajectory.ground_altitude_msl_m + o.trajectory.geoid_undulation_m},
-        {"reference_height_m", o.sensors.sonic.height_m}}},
+        {"reference_height_m", o.sensors.sonic.height_m},
+        {"geoid_undulation_m", o.trajectory.geoid_undulation_m}}},
       {"truth", names.truth},
   };
 }

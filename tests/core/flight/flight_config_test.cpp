@@ -61,11 +61,12 @@ TEST(FlightConfig, SiteGivesTheGroundAndTheReferenceHeight) {
   auto c =
       ParseFlightConfig(Replace(kMinimal, "\"output_rate_hz\": 100",
                                 "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": 362.5, "
-                                "\"reference_height_m\": 10}"),
+                                "\"reference_height_m\": 10, \"geoid_undulation_m\": -47.2}"),
                         "/d/flight.json");
   ASSERT_TRUE(c) << c.error().ToString();
   EXPECT_EQ(c->site.ground_altitude_m, 362.5);
   EXPECT_EQ(c->site.reference_height_m, 10.0);
+  EXPECT_EQ(c->site.geoid_undulation_m, -47.2);
 }
 
 TEST(FlightConfig, CalibrationFromTheProbeLibrary) {
@@ -108,6 +109,9 @@ TEST(FlightConfig, BadMembersAreNamedInTheError) {
       {"\"output_rate_hz\": 100",
        "\"output_rate_hz\": 100, \"site\": {\"ground_altitude_m\": \"high\"}",
        "site.ground_altitude_m"},
+      {"\"output_rate_hz\": 100",
+       "\"output_rate_hz\": 100, \"site\": {\"geoid_undulation_m\": 300}",
+       "site.geoid_undulation_m"},
   };
   for (const BadCase& bad : cases) {
     auto c = ParseFlightConfig(Replace(kMinimal, bad.from, bad.to), "/d/flight.json");

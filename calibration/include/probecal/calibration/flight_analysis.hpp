@@ -32,8 +32,9 @@ Result<ResolvedCalibration> ResolveFlightCalibration(const flight::FlightConfig&
                                                      const std::filesystem::path& default_database);
 
 // The height axis of the profiles: above ground (the site's ground altitude in FLIGHT.json; the
-// ellipsoid, said so, when it is not given) or above the WGS-84 ellipsoid (the INS's own datum).
-enum class HeightDatum { kGround, kEllipsoid };
+// ellipsoid, said so, when it is not given), above MSL (the site's geoid undulation; an error
+// without it) or above the WGS-84 ellipsoid (the INS's own datum).
+enum class HeightDatum { kGround, kMsl, kEllipsoid };
 
 struct FlightAnalysisOptions {
   bool correct = true;  // estimate the biases and compute the corrected wind

@@ -85,10 +85,12 @@ struct AlignmentOptions {
 
 // Where the flight was flown (issue 20): the ground's altitude in the INS's own datum (the VN-300
 // reports heights above the WGS-84 ellipsoid), so that heights are shown above ground, and the
-// ground reference's height above ground, so that it is drawn at its height.
+// ground reference's height above ground, so that it is drawn at its height; the geoid's
+// undulation there (N, the geoid above the ellipsoid, from EGM96/EGM2008) for heights above MSL.
 struct FlightSite {
   std::optional<double> ground_altitude_m;   // above the WGS-84 ellipsoid (the INS's datum)
   std::optional<double> reference_height_m;  // the sonic's height above ground
+  std::optional<double> geoid_undulation_m;  // N: MSL height = ellipsoidal height - N
 };
 
 struct FlightConfig {
