@@ -1,7 +1,6 @@
 #include "probecal/calibration/flight_analysis.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "probecal/calibration/probe_store.hpp"
 
@@ -89,28 +88,26 @@ Status HeightAxis(const flight::FlightConfig& c, HeightDatum datum, FlightAnalys
 void ReferenceAtItsHeight(const flight::FlightConfig& c, const flight::SonicSeries& sonic,
                           const flight::WindSeries& wind, FlightAnalysis& a) {
   if (wind.size() < 2) return;
+  // The sonic during the flight as one interval of the ground reference's statistics.
   const double t0 = wind.time_unix_s.front(), t1 = wind.time_unix_s.back();
-  std::vector<double> u, v, w;
+  flight::SonicSeries during;
   for (std::size_t i = 0; i < sonic.size(); ++i) {
     if (sonic.time_unix_s[i] < t0 || sonic.time_unix_s[i] > t1) continue;
-    if (!std::isfinite(sonic.u[i] + sonic.v[i] + sonic.w[i])) continue;
-    u.push_back(sonic.u[i]), v.push_back(sonic.v[i]), w.push_back(sonic.w[i]);
+    during.time_unix_s.push_back(sonic.time_unix_s[i]);
+    during.u.push_back(sonic.u[i]), during.v.push_back(sonic.v[i]), during.w.push_back(sonic.w[i]);
   }
-  auto stress = profile::ComputeReynoldsStress(u, v, w);
-  if (u.size() < 10 || !stress) {
-    a.notes.emplace_back("ground reference: too few samples during the flight for its profile");
+  auto interval = profile::ReferenceIntervals(during, t1 - t0 + 1.0);
+  if (!interval) {
+    a.notes.push_back("ground reference during the flight: " + interval.error().message);
     return;
   }
-  double me = 0.0, mn = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i) me += u[i], mn += v[i];
-  me /= static_cast<double>(u.size()), mn /= static_cast<double>(u.size());
+  const profile::ReferenceInterval& i = interval->front();
   FlightAnalysis::ReferenceWind r;
-  r.speed_mps = std::hypot(me, mn);
-  double from = std::atan2(-me, -mn) * 180.0 / std::numbers::pi;
-  r.from_direction_deg = from < 0.0 ? from + 360.0 : from;
-  r.speed_sd_mps = std::sqrt(std::max(0.0, stress->u1u1));
-  r.direction_sd_deg =
-      std::atan2(std::sqrt(std::max(0.0, stress->u2u2)), r.speed_mps) * 180.0 / std::numbers::pi;
+  r.speed_mps = i.speed_mps;
+  r.from_direction_deg = i.from_direction_deg;
+  const profile::WindSpread spread = profile::SpreadOf(i.stress, i.speed_mps);
+  r.speed_sd_mps = spread.speed_sd_mps;
+  r.direction_sd_deg = spread.direction_sd_deg;
   if (c.site.reference_height_m && c.site.ground_altitude_m) {
     r.height_m = *c.site.ground_altitude_m + *c.site.reference_height_m - a.height_datum_m;
   } else {

@@ -122,6 +122,7 @@ void ReportWriter::table(const QList<QStringList>& rows, const std::vector<doubl
   constexpr int kRow = 17;
   int columns = 0;
   for (const auto& r : rows) columns = std::max(columns, static_cast<int>(r.size()));
+  if (columns == 0) return;
   const std::vector<int> w = ColumnWidths(rows, columns, widths);
   std::vector<int> x(static_cast<std::size_t>(columns) + 1, kMargin);
   for (int c = 0; c < columns; ++c) x[c + 1] = x[c] + w[static_cast<std::size_t>(c)];

@@ -6,6 +6,7 @@ target_sources(probecal_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/staged.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dt_stage.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/joint.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/residual_noise.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/bias_correction.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/evidence.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/segment.cpp

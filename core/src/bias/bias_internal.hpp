@@ -109,6 +109,14 @@ StageReport RefineDeltaT(Evaluator& eval, Vector5& x, const Bounds& bounds, doub
 
 const char* ParameterName(int k);
 
+// The joint method's residual groups and their noise (residual_noise.cpp): each residual is
+// divided by its group's noise. The high-passed rows are every kHighPassStride-th sample.
+inline constexpr std::size_t kHighPassStride = 2;
+struct ResidualWeights {
+  double highpass = 1.0, vertical = 1.0, delta_u = 1.0, delta_v = 1.0, variance = 1.0;
+};
+ResidualWeights NoiseWeights(Evaluator& eval, const Vector5& x, bool conditioned);
+
 // The joint least-squares solve from x over the free parameters (the others held where x has
 // them), from several dt starts (joint.cpp); fills a stage and warnings of `out`.
 Status SolveJoint(Evaluator& eval, Vector5& x, const Bounds& bounds, const Mask5& free,

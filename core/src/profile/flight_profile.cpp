@@ -54,15 +54,23 @@ Result<FlightProfile> ComputeFlightProfile(const flight::WindSeries& wind, doubl
   return out;
 }
 
+WindSpread SpreadOf(const ReynoldsStress& stress, double speed_mps) {
+  WindSpread s;
+  s.speed_sd_mps = std::sqrt(std::max(0.0, stress.u1u1));
+  s.direction_sd_deg =
+      std::atan2(std::sqrt(std::max(0.0, stress.u2u2)), speed_mps) * 180.0 / std::numbers::pi;
+  return s;
+}
+
 LevelWind SummariseLevelWind(const flight::WindSeries& wind, const LevelStatistics& s) {
   LevelWind w;
   w.altitude_m = s.level.altitude_mean_m;
   w.altitude_sd_m = s.level.altitude_sd_m;
   w.speed_mps = s.speed_mps;
   w.from_direction_deg = s.from_direction_deg;
-  w.speed_sd_mps = std::sqrt(std::max(0.0, s.stress.u1u1));
-  const double cross = std::sqrt(std::max(0.0, s.stress.u2u2));
-  w.direction_sd_deg = std::atan2(cross, s.speed_mps) * 180.0 / std::numbers::pi;
+  const WindSpread spread = SpreadOf(s.stress, s.speed_mps);
+  w.speed_sd_mps = spread.speed_sd_mps;
+  w.direction_sd_deg = spread.direction_sd_deg;
   double airspeed = 0.0, count = 0.0;
   const std::size_t end = std::min(s.level.end, wind.airspeed_mps.size());
   for (std::size_t i = s.level.begin; i < end; ++i) {

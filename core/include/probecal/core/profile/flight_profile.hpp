@@ -37,6 +37,13 @@ struct LevelWind {
 };
 LevelWind SummariseLevelWind(const flight::WindSeries& wind, const LevelStatistics& level);
 
+// The spread of the wind about its mean as LevelWind gives it, from the stresses in the
+// mean-wind frame: of the speed sqrt(<u1'u1'>), of the direction atan(sqrt(<u2'u2'>) / U).
+struct WindSpread {
+  double speed_sd_mps = 0.0, direction_sd_deg = 0.0;
+};
+WindSpread SpreadOf(const ReynoldsStress& stress, double speed_mps);
+
 // The sonic anemometer in consecutive intervals (paper 001 compares 5-minute statistics): mean
 // wind, k and the Reynolds stresses in the interval's mean-wind frame. Intervals with fewer than
 // half their samples are left out; none at all is an error.
