@@ -56,16 +56,20 @@ void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bin
                                 ? cal.probe.serial
                                 : std::string(probe_name) + " (serial " + cal.probe.serial + ")";
   std::printf("probe %s  method %s  coefficients %s  speeds %zu\n", probe.c_str(),
-              std::string(ToString(cal.speeds.front().method)).c_str(),
+              MethodsToText(cal.speeds.front().methods).c_str(),
               std::string(ToString(cal.coefficients)).c_str(), cal.speeds.size());
-  std::printf("  %-28s %6s %6s %6s  orders(alpha beta Cpt Cps)\n", "source", "Mach", "n_fit",
-              "n_val");
+  std::printf("  %-28s %6s %6s %6s  orders(alpha beta Cpt Cps, p = poly, l = local)\n", "source",
+              "Mach", "n_fit", "n_val");
   for (std::size_t k = 0; k < fit.speeds.size(); ++k) {
     const auto& r = fit.speeds[k];
     const std::string name = ShortSource(r.source);
-    std::printf("  %-28s %6s %6zu %6zu  %d %d %d %d\n", name.c_str(),
+    std::string orders;
+    for (int j = 0; j < kSurfaceOutputCount; ++j) {
+      orders += std::to_string(r.orders[j]) + (r.methods[j] == SurfaceMethod::kLocal ? "l " : "p ");
+    }
+    std::printf("  %-28s %6s %6zu %6zu  %s\n", name.c_str(),
                 Fixed(cal.speeds[k].conditions.mach, 4).c_str(), r.n_fit, r.n_validation,
-                r.orders[0], r.orders[1], r.orders[2], r.orders[3]);
+                orders.c_str());
   }
   std::printf("validation on %zu points the fit never saw (cone <= %s deg)\n",
               fit.validation.n_points, Fixed(max_cone, 1).c_str());
@@ -81,6 +85,24 @@ void PrintFitReport(const calibration::FitResult& fit, double max_cone, bool bin
                   b.alpha_hi_deg, b.beta_lo_deg, b.beta_hi_deg, b.alpha_deg.n,
                   Fixed(b.alpha_deg.rmse, 4).c_str(), Fixed(b.beta_deg.rmse, 4).c_str(),
                   Fixed(100 * b.q_rel.rmse, 3).c_str());
+    }
+  }
+  if (fit.validation_without_flagged.n_points != fit.validation.n_points) {
+    std::printf("without the %zu flagged validation points\n",
+                fit.validation.n_points - fit.validation_without_flagged.n_points);
+    PrintStatsRow("alpha[deg]", fit.validation_without_flagged.alpha_deg, 1.0);
+    PrintStatsRow("beta[deg]", fit.validation_without_flagged.beta_deg, 1.0);
+    PrintStatsRow("q[%]", fit.validation_without_flagged.q_rel, 100.0);
+  }
+  for (const auto& r : fit.speeds) {
+    for (auto [list, what] : {std::pair{&r.flagged_fit, "calibration point left out"},
+                              std::pair{&r.flagged_validation, "validation point flagged"}}) {
+      for (const calibration::FlaggedPoint& p : *list) {
+        std::printf("%s: line %lld (alpha %s, beta %s deg): %s: %s\n",
+                    ShortSource(r.source).c_str(), static_cast<long long>(p.line),
+                    Fixed(p.alpha_deg, 2).c_str(), Fixed(p.beta_deg, 2).c_str(), what,
+                    p.reason.c_str());
+      }
     }
   }
   for (const auto& w : fit.warnings) std::printf("warning: %s\n", w.c_str());

@@ -31,9 +31,16 @@ void PrintJson(const calibration::Survey& s) {
                     {"n_fit", r.n_fit},
                     {"n_validation", r.n_validation},
                     {"orders", r.orders},
+                    {"methods", MethodsToText(r.methods)},
+                    {"flagged_fit_points", r.flagged_fit},
+                    {"flagged_validation_points", r.flagged_validation},
                     {"alpha_deg", Stats(r.alpha_deg)},
                     {"beta_deg", Stats(r.beta_deg)},
-                    {"q_rel", Stats(r.q_rel)}});
+                    {"q_rel", Stats(r.q_rel)},
+                    {"without_flagged",
+                     {{"alpha_deg", Stats(r.alpha_deg_clean)},
+                      {"beta_deg", Stats(r.beta_deg_clean)},
+                      {"q_rel", Stats(r.q_rel_clean)}}}});
   }
   const auto& m = s.summary;
   nlohmann::json j = {{"files", rows},
@@ -53,17 +60,22 @@ void PrintJson(const calibration::Survey& s) {
 }
 
 void PrintTable(const calibration::Survey& s, const calibration::SurveyLimits& l, bool multi) {
-  std::printf("%-26s %6s %5s %5s  %-9s %8s %8s %8s %8s %8s\n", "file", "Mach", "n_fit", "n_val",
-              "orders", "a_rmse", "b_rmse", "a_max", "b_max", "q_rmse%");
+  std::printf("%-26s %6s %5s %5s  %-6s %-6s %7s %8s %8s %8s %8s %8s\n", "file", "Mach", "n_fit",
+              "n_val", "orders", "method", "flagged", "a_rmse", "b_rmse", "a_max", "b_max",
+              "q_rmse%");
   for (const auto& r : s.rows) {
     const std::string name = std::filesystem::path(r.source).filename().string();
     const std::string orders = std::to_string(r.orders[0]) + "" + std::to_string(r.orders[1]) +
                                std::to_string(r.orders[2]) + std::to_string(r.orders[3]);
-    std::printf("%-26s %6s %5zu %5zu  %-9s %8s %8s %8s %8s %8s\n", name.c_str(),
+    std::string methods;  // p = polynomial, l = local, per output
+    for (SurfaceMethod m : r.methods) methods += m == SurfaceMethod::kLocal ? 'l' : 'p';
+    const std::string flagged =
+        std::to_string(r.flagged_fit) + "/" + std::to_string(r.flagged_validation);
+    std::printf("%-26s %6s %5zu %5zu  %-6s %-6s %7s %8s %8s %8s %8s %8s\n", name.c_str(),
                 Fixed(r.mach_nominal, 2).c_str(), r.n_fit, r.n_validation, orders.c_str(),
-                Fixed(r.alpha_deg.rmse, 4).c_str(), Fixed(r.beta_deg.rmse, 4).c_str(),
-                Fixed(r.alpha_deg.max_abs, 4).c_str(), Fixed(r.beta_deg.max_abs, 4).c_str(),
-                Fixed(100 * r.q_rel.rmse, 3).c_str());
+                methods.c_str(), flagged.c_str(), Fixed(r.alpha_deg.rmse, 4).c_str(),
+                Fixed(r.beta_deg.rmse, 4).c_str(), Fixed(r.alpha_deg.max_abs, 4).c_str(),
+                Fixed(r.beta_deg.max_abs, 4).c_str(), Fixed(100 * r.q_rel.rmse, 3).c_str());
   }
   const auto& m = s.summary;
   std::printf("%zu %s\n", m.files,

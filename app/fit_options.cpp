@@ -14,6 +14,9 @@ const QString kBinWidth = QStringLiteral("bin-width");
 const QString kGate = QStringLiteral("gate");
 const QString kFolds = QStringLiteral("folds");
 const QString kMinDenominator = QStringLiteral("min-denominator");
+const QString kKeepOutliers = QStringLiteral("keep-outliers");
+const QString kOutlierSigma = QStringLiteral("outlier-sigma");
+const QString kGateValidation = QStringLiteral("gate-validation");
 
 Result<double> Number(const QCommandLineParser& p, const QString& name) {
   const auto v = text::ParseDouble(p.value(name).toStdString());
@@ -29,9 +32,10 @@ Result<double> Number(const QCommandLineParser& p, const QString& name) {
 
 void AddFitOptions(QCommandLineParser& parser) {
   parser.addOption({kMethod,
-                    QStringLiteral("Surface method: poly (global polynomials) or local "
-                                   "(local weighted least squares)."),
-                    QStringLiteral("poly|local"), QStringLiteral("poly")});
+                    QStringLiteral("Surface method: auto (per output the better of the two by "
+                                   "leave-one-out cross-validation), poly (global polynomials) "
+                                   "or local (local weighted least squares)."),
+                    QStringLiteral("auto|poly|local"), QStringLiteral("auto")});
   parser.addOption({kOrder,
                     QStringLiteral("Polynomial order 1-8 (poly) or local degree 1-3; auto "
                                    "chooses per output by cross-validation."),
@@ -56,6 +60,17 @@ void AddFitOptions(QCommandLineParser& parser) {
                                    "q_rel_rmse=0.005 (also alpha_max, beta_max, q_rel_max, "
                                    "max_invalid). Exit code 3 when missed."),
                     QStringLiteral("limits")});
+  parser.addOption(
+      {kKeepOutliers, QStringLiteral("Fit every calibration point and flag no validation point "
+                                     "(the outlier pass is off).")});
+  parser.addOption({kOutlierSigma,
+                    QStringLiteral("A point is flagged as bad beyond this many robust sigmas of "
+                                   "its residual."),
+                    QStringLiteral("sigma"), QStringLiteral("15")});
+  parser.addOption({kGateValidation,
+                    QStringLiteral("Validation points the gate judges: all, or clean (without "
+                                   "the flagged ones)."),
+                    QStringLiteral("all|clean"), QStringLiteral("all")});
 }
 
 Result<calibration::FitOptions> ReadFitOptions(const QCommandLineParser& p) {
@@ -95,6 +110,16 @@ Result<calibration::FitOptions> ReadFitOptions(const QCommandLineParser& p) {
     if (!gate) return std::unexpected(gate.error());
     o.gate = *gate;
   }
+  o.outliers.enabled = !p.isSet(kKeepOutliers);
+  auto sigma = Number(p, kOutlierSigma);
+  if (!sigma) return std::unexpected(sigma.error());
+  o.outliers.threshold_sigma = *sigma;
+  const QString judged = p.value(kGateValidation);
+  if (judged != QStringLiteral("all") && judged != QStringLiteral("clean")) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "--gate-validation: '" + judged.toStdString() + "' is neither all nor clean");
+  }
+  o.outliers.gate_without_flagged_validation = judged == QStringLiteral("clean");
   if (auto ok = o.Validate(); !ok) return std::unexpected(ok.error());
   return o;
 }

@@ -117,7 +117,7 @@ int RunGuiTour(const QString& dir, const QString& db, const QString& plan_path,
   if (!Shoot(w, fit, dir + QStringLiteral("/panel-fit.png"))) return 1;
 
   // A second version with the local surfaces, compared with the first in the library.
-  fit->findChild<QComboBox*>(QStringLiteral("fit_method"))->setCurrentIndex(1);
+  fit->findChild<QComboBox*>(QStringLiteral("fit_method"))->setCurrentIndex(2);
   fitted = false;
   if (!fit->startFit()) return fail(qPrintable(fit->lastError()));
   if (!RunUntil([&] { return fitted; }, 300) || !fit_ok) return fail(qPrintable(fit->lastError()));

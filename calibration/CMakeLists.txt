@@ -6,6 +6,7 @@ add_library(probecal_calibration
   src/calibration_points.cpp
   src/calibration_uncertainty.cpp
   src/fit.cpp
+  src/fit_speed.cpp
   src/model_calibration.cpp
   src/synthetic_flight_files.cpp
   src/calibration_file_read.cpp

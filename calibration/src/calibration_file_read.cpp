@@ -149,10 +149,27 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
   s.conditions = *c;
   s.max_cone_deg = *cone;
   s.n_fit = *n_fit;
-  auto m = ParseSurfaceMethod(*method);
-  if (!m) return rd.Fail(path + ".method", m.error().message);
-  s.method = *m;
-  if (s.method == SurfaceMethod::kPolynomial) {
+  if (*method == "mixed") {
+    auto methods = rd.Member(j, path, "methods");
+    if (!methods) return std::unexpected(methods.error());
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      auto text = rd.String(**methods, path + ".methods", std::string(OutputName(k)).c_str());
+      if (!text) return std::unexpected(text.error());
+      auto m = ParseSurfaceMethod(*text);
+      if (!m || *m == SurfaceMethod::kAuto) {
+        return rd.Fail(path + ".methods." + std::string(OutputName(k)),
+                       "expected poly or local, not '" + *text + "'");
+      }
+      s.methods[k] = *m;
+    }
+  } else {
+    auto m = ParseSurfaceMethod(*method);
+    if (!m || *m == SurfaceMethod::kAuto) {
+      return rd.Fail(path + ".method", "expected poly, local or mixed, not '" + *method + "'");
+    }
+    s.SetMethod(*m);
+  }
+  if (s.UsesPolynomials()) {
     auto surfaces = rd.Member(j, path, "surfaces");
     if (!surfaces) return std::unexpected(surfaces.error());
     for (int k = 0; k < kSurfaceOutputCount; ++k) {
@@ -176,7 +193,7 @@ Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const st
       auto cv = CrossValidationFromJson(rd, j["cross_validation"], path + ".cross_validation", s);
       if (!cv) return std::unexpected(cv.error());
     }
-    return s;
+    if (!s.UsesLocal()) return s;
   }
   auto local = rd.Member(j, path, "local");
   if (!local) return std::unexpected(local.error());

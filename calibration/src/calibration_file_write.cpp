@@ -49,10 +49,17 @@ json ConditionsToJson(const FlowConditions& c) {
 
 json SpeedToJson(const SpeedCalibration& s) {
   json j = {{"conditions", ConditionsToJson(s.conditions)},
-            {"method", std::string(ToString(s.method))},
+            {"method", std::string(s.MethodLabel())},
             {"max_cone_deg", s.max_cone_deg},
             {"n_fit", s.n_fit}};
-  if (s.method == SurfaceMethod::kPolynomial) {
+  if (s.UsesPolynomials() && s.UsesLocal()) {
+    json methods = json::object();
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      methods[std::string(OutputName(k))] = std::string(ToString(s.methods[k]));
+    }
+    j["methods"] = methods;
+  }
+  if (s.UsesPolynomials()) {
     json surfaces = json::object();
     for (int k = 0; k < kSurfaceOutputCount; ++k) {
       const PolynomialSurface& p = s.surfaces[k];
@@ -73,7 +80,8 @@ json SpeedToJson(const SpeedCalibration& s) {
       }
       j["cross_validation"] = {{"min_order", s.cv_min_order}, {"rmse", rmse}};
     }
-  } else {
+  }
+  if (s.UsesLocal()) {
     const LocalSurface& l = *s.local;
     json points = {{"cp_yaw", l.x()}, {"cp_pitch", l.y()}};
     json settings = json::object();
@@ -178,7 +186,7 @@ std::string FitSummaryJson(const FitResult& fit, std::string_view calibration_pa
   const std::string& serial = fit.calibration.probe.serial;
   json j = {{"probe", probe_name.empty() ? serial : std::string(probe_name)},
             {"serial", serial},
-            {"method", std::string(ToString(fit.calibration.speeds.front().method))},
+            {"method", std::string(fit.calibration.speeds.front().MethodLabel())},
             {"coefficients", std::string(ToString(fit.calibration.coefficients))},
             {"n_fit", fit.n_fit},
             {"n_validation", fit.n_validation},

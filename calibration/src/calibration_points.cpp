@@ -25,9 +25,15 @@ std::vector<double> CalibrationPoints::DynamicPressure() const {
 }
 
 CalibrationPoints CalibrationPoints::WithMaxCone(double max_cone_deg) const {
+  std::vector<bool> keep(size());
+  for (std::size_t i = 0; i < size(); ++i) keep[i] = cone_deg[i] <= max_cone_deg;
+  return Where(keep);
+}
+
+CalibrationPoints CalibrationPoints::Where(const std::vector<bool>& keep) const {
   CalibrationPoints out;
-  for (std::size_t i = 0; i < size(); ++i) {
-    if (!(cone_deg[i] <= max_cone_deg)) continue;
+  for (std::size_t i = 0; i < size() && i < keep.size(); ++i) {
+    if (!keep[i]) continue;
     out.alpha_deg.push_back(alpha_deg[i]);
     out.beta_deg.push_back(beta_deg[i]);
     out.cone_deg.push_back(cone_deg[i]);

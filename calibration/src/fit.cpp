@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "fit_speed.hpp"
 #include "probecal/core/atmosphere.hpp"
 #include "probecal/core/coefficients.hpp"
 
@@ -18,76 +19,115 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? kNotAvailable : s / static_cast<double>(v.size());
 }
 
-// Coefficient inputs (x = Cp_yaw, y = Cp_pitch) and the four fit targets of each point.
-struct FitTable {
-  std::vector<double> x, y;
-  Eigen::MatrixXd targets;
-  std::size_t low_denominator = 0;
-};
-
-Result<FitTable> BuildFitTable(const CalibrationPoints& pts, CoefficientDefinition def,
-                               double min_fraction, const std::string& source) {
-  FitTable t;
-  const std::size_t n = pts.size();
-  t.targets.resize(static_cast<Eigen::Index>(n), kSurfaceOutputCount);
-  for (std::size_t i = 0; i < n; ++i) {
-    const HolePressures hp{pts.centre[i], pts.right[i], pts.left[i], pts.down[i], pts.up[i]};
-    const ProbeCoefficients c = ComputeCoefficients(def, hp);
-    const double q = pts.total_pressure[i] - pts.static_pressure[i];
-    if (!(c.denominator > 0.0)) {
-      return std::unexpected(Error{ErrorCode::kNumerical,
-                                   "coefficient denominator is not positive (P_centre <= side "
-                                   "mean): the point is beyond this coefficient definition",
-                                   source, pts.source_line[i], -1});
-    }
-    if (c.denominator < min_fraction * q) ++t.low_denominator;
-    t.x.push_back(c.cp_yaw);
-    t.y.push_back(c.cp_pitch);
-    const auto r = static_cast<Eigen::Index>(i);
-    t.targets(r, 0) = pts.alpha_deg[i];
-    t.targets(r, 1) = pts.beta_deg[i];
-    t.targets(r, 2) = CpTotal(c, hp.centre, pts.total_pressure[i]);
-    t.targets(r, 3) = CpStatic(c, pts.static_pressure[i]);
-  }
-  return t;
+// A fit point left out, as the report lists it.
+FlaggedPoint Flagged(const CalibrationPoints& pts, std::size_t i, const std::string& source,
+                     const detail::FlaggedIndex& f) {
+  return FlaggedPoint{
+      pts.source_line[i],
+      source,
+      pts.alpha_deg[i],
+      pts.beta_deg[i],
+      f.score.score == HUGE_VAL ? "denominator" : std::string(OutputName(f.score.column)),
+      f.score.residual,
+      f.score.score,
+      f.reason};
 }
 
-Result<SpeedCalibration> FitSpeed(const SpeedData& data, const FitOptions& o,
-                                  const ProbeDescription& probe, std::size_t* low_denominator) {
-  auto table = BuildFitTable(data.fit, o.coefficients, o.min_denominator_fraction, data.source);
-  if (!table) return std::unexpected(table.error());
-  *low_denominator = table->low_denominator;
-  SpeedCalibration s;
-  s.conditions = ConditionsFromPoints(data.fit, data.mach_nominal, probe);
-  s.method = o.method;
-  s.n_fit = static_cast<int>(data.fit.size());
-  s.max_cone_deg = data.fit.cone_deg.empty() ? 0.0 : *std::ranges::max_element(data.fit.cone_deg);
-  const SurfaceSamples samples{table->x, table->y, &table->targets};
-  const InputScaling scaling = InputScaling::FromData(table->x, table->y);
-  auto named = [&](const Error& e) { return std::unexpected(e.At(data.source)); };
-
-  if (o.method == SurfaceMethod::kLocal) {
-    LocalSurfaceOptions lo = o.local;
-    if (o.order) {
-      lo.degree_candidates = {*o.order};
+// One speed's candidates, fitted again without the calibration points that are outliers under
+// every candidate (issue 21); the flagged ones are appended to `report`.
+Result<detail::SpeedCandidates> FitWithoutOutliers(const SpeedData& data, const FitOptions& o,
+                                                   SpeedFitReport& report) {
+  CalibrationPoints pts = data.fit;
+  if (o.outliers.enabled) {
+    // Points beyond the coefficient definition cannot be fitted at all: flagged first.
+    const detail::FitTable t =
+        detail::BuildFitTable(pts, o.coefficients, o.min_denominator_fraction);
+    std::vector<bool> keep(pts.size(), true);
+    for (std::size_t i : t.beyond_definition) {
+      keep[i] = false;
+      report.flagged_fit.push_back(Flagged(pts, i, data.source,
+                                           {i,
+                                            {HUGE_VAL, 0, 0.0},
+                                            "coefficient denominator not positive (P_centre <= "
+                                            "side mean): beyond the coefficient definition"}));
     }
-    auto local = LocalSurface::Build(samples, scaling, lo);
-    if (!local) return named(local.error());
-    s.local = std::make_shared<const LocalSurface>(std::move(*local));
-    return s;
+    if (!t.beyond_definition.empty()) pts = pts.Where(keep);
   }
-  std::vector<int> orders(kSurfaceOutputCount, o.order.value_or(0));
-  if (!o.order) {
-    auto sel = SelectOrdersByCrossValidation(samples, scaling, o.cross_validation);
-    if (!sel) return named(sel.error());
-    orders = sel->orders;
-    s.cv_rmse = sel->cv_rmse;
-    s.cv_min_order = sel->min_order;
+  auto c = detail::FitCandidates(pts, o, data.source);
+  if (!c || !o.outliers.enabled) return c;
+  const std::vector<detail::FlaggedIndex> flagged = detail::FlagCalibrationPoints(*c, o.outliers);
+  if (flagged.empty()) return c;
+  std::vector<bool> keep(pts.size(), true);
+  for (const auto& f : flagged) {
+    keep[f.index] = false;
+    report.flagged_fit.push_back(Flagged(pts, f.index, data.source, f));
   }
-  auto surfaces = FitPolynomialSurfaces(samples, scaling, orders);
-  if (!surfaces) return named(surfaces.error());
-  for (int j = 0; j < kSurfaceOutputCount; ++j) s.surfaces[j] = std::move((*surfaces)[j]);
-  return s;
+  return detail::FitCandidates(pts.Where(keep), o, data.source);
+}
+
+// Per output the method with the smaller leave-one-out error over all speeds (auto), so that
+// every speed of a calibration evaluates an output the same way.
+OutputMethods ChooseMethods(const std::vector<detail::SpeedCandidates>& candidates,
+                            SurfaceMethod method, double max_cone_deg) {
+  OutputMethods methods{};
+  if (method != SurfaceMethod::kAuto) {
+    methods.fill(method);
+    return methods;
+  }
+  Eigen::RowVectorXd poly = Eigen::RowVectorXd::Zero(kSurfaceOutputCount);
+  Eigen::RowVectorXd local = poly;
+  for (const auto& c : candidates) {
+    // A method that could not be fitted at some speed is not a candidate.
+    poly += c.has_poly ? detail::LeaveOneOutSse(c.loo_poly, c.cone_deg, max_cone_deg)
+                       : Eigen::RowVectorXd::Constant(kSurfaceOutputCount, HUGE_VAL);
+    local += c.has_local ? detail::LeaveOneOutSse(c.loo_local, c.cone_deg, max_cone_deg)
+                         : Eigen::RowVectorXd::Constant(kSurfaceOutputCount, HUGE_VAL);
+  }
+  for (int j = 0; j < kSurfaceOutputCount; ++j) {
+    methods[j] = local(j) < poly(j) ? SurfaceMethod::kLocal : SurfaceMethod::kPolynomial;
+  }
+  return methods;
+}
+
+// This speed's validation report with all points and without the flagged ones (errors beyond
+// the threshold in robust sigmas of alpha, beta or q); returns the points kept.
+Result<CalibrationPoints> ValidateAndFlag(const ProbeCalibration& cal, const CalibrationPoints& val,
+                                          const std::string& source, const FitOptions& o,
+                                          SpeedFitReport& r) {
+  auto est = ApplyCalibration(cal, val.Series());
+  if (!est) return std::unexpected(est.error());
+  const std::vector<double> q = val.DynamicPressure();
+  r.validation =
+      BuildValidationReport(ValidationTruth{val.alpha_deg, val.beta_deg, q}, *est, o.bin_width_deg);
+  r.validation_without_flagged = r.validation;
+  if (!o.outliers.enabled) return val;
+  Eigen::MatrixXd errors(static_cast<Eigen::Index>(val.size()), 3);
+  for (std::size_t i = 0; i < val.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    errors(row, 0) = est->alpha_deg[i] - val.alpha_deg[i];
+    errors(row, 1) = est->beta_deg[i] - val.beta_deg[i];
+    errors(row, 2) = est->dynamic_pressure[i] / q[i] - 1.0;
+  }
+  const std::vector<PointScore> scores = ScorePoints(errors);
+  std::vector<bool> keep(val.size(), true);
+  static constexpr std::string_view kNames[] = {"alpha_deg", "beta_deg", "q_rel"};
+  for (std::size_t i = 0; i < val.size(); ++i) {
+    const PointScore& s = scores[i];
+    // A point the calibration cannot resolve is counted as invalid, not flagged.
+    if (!std::isfinite(s.residual) || !(s.score > o.outliers.threshold_sigma)) continue;
+    keep[i] = false;
+    r.flagged_validation.push_back(
+        {val.source_line[i], source, val.alpha_deg[i], val.beta_deg[i],
+         std::string(kNames[s.column]), s.residual, s.score,
+         detail::DescribeResidual(kNames[s.column], s.column < 2 ? "deg" : "", s.residual,
+                                  s.score)});
+  }
+  if (r.flagged_validation.empty()) return val;
+  CalibrationPoints clean = val.Where(keep);
+  auto rep = ValidateCalibration(cal, clean, o.bin_width_deg);
+  if (!rep) return std::unexpected(rep.error());
+  r.validation_without_flagged = std::move(*rep);
+  return clean;
 }
 
 void Append(CalibrationPoints& to, const CalibrationPoints& from) {
@@ -112,6 +152,13 @@ void Append(CalibrationPoints& to, const CalibrationPoints& from) {
 }  // namespace
 
 Status FitOptions::Validate() const {
+  if (auto ok = outliers.Validate(); !ok) return ok;
+  if (order && method == SurfaceMethod::kAuto) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "order " + std::to_string(*order) +
+                         ": a fixed order needs method poly (order 1..8) or local (degree 1..3), "
+                         "not auto");
+  }
   if (order) {
     const int hi = method == SurfaceMethod::kLocal ? 3 : kMaxSurfaceOrder;
     if (*order < 1 || *order > hi) {
@@ -180,15 +227,45 @@ Result<FitResult> FitProbeCalibration(const ProbeDescription& probe,
   cal.coefficients = options.coefficients;
   cal.min_denominator_fraction = options.min_denominator_fraction;
   cal.speed_variable = options.speed_variable;
-  std::vector<std::size_t> low(speeds.size());
+  std::vector<SpeedFitReport> reports(speeds.size());
+  std::vector<detail::SpeedCandidates> candidates;
   const double steps = static_cast<double>(speeds.size()) + 1.0;
   for (std::size_t k = 0; k < speeds.size(); ++k) {
     if (!ReportProgress(progress, static_cast<double>(k) / steps, "fitting " + speeds[k].source)) {
       return MakeError(ErrorCode::kCancelled, "fit cancelled");
     }
-    auto s = FitSpeed(speeds[k], options, probe, &low[k]);
-    if (!s) return std::unexpected(s.error());
-    cal.speeds.push_back(std::move(*s));
+    auto c = FitWithoutOutliers(speeds[k], options, reports[k]);
+    if (!c) return std::unexpected(c.error());
+    candidates.push_back(std::move(*c));
+  }
+  const OutputMethods methods =
+      ChooseMethods(candidates, options.method, options.validation_max_cone_deg);
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
+    SpeedFitReport& r = reports[k];
+    const detail::SpeedCandidates& c = candidates[k];
+    const auto n = static_cast<double>(c.table.x.size());
+    const Eigen::RowVectorXd poly = detail::LeaveOneOutSse(c.loo_poly, c.cone_deg, HUGE_VAL);
+    const Eigen::RowVectorXd local = detail::LeaveOneOutSse(c.loo_local, c.cone_deg, HUGE_VAL);
+    for (int j = 0; j < kSurfaceOutputCount; ++j) {
+      r.loo_rmse_poly[j] = c.has_poly ? std::sqrt(poly(j) / n) : kNotAvailable;
+      r.loo_rmse_local[j] = c.has_local ? std::sqrt(local(j) / n) : kNotAvailable;
+    }
+    r.low_denominator_fit_points = c.table.low_denominator;
+    r.n_fit = c.table.x.size();
+    const double max_fraction = options.outliers.max_fraction;
+    if (static_cast<double>(r.flagged_fit.size()) > max_fraction * speeds[k].fit.size()) {
+      result.gate.passed = false;
+      result.gate.failures.push_back(
+          speeds[k].source + ": " + std::to_string(r.flagged_fit.size()) + " of " +
+          std::to_string(speeds[k].fit.size()) + " calibration points flagged as bad (more than " +
+          std::to_string(static_cast<int>(std::lround(100.0 * max_fraction))) + " %)");
+    }
+    SpeedCalibration s = detail::MakeSpeedCalibration(std::move(candidates[k]), methods);
+    s.conditions = ConditionsFromPoints(speeds[k].fit, speeds[k].mach_nominal, probe);
+    s.n_fit = static_cast<int>(r.n_fit);
+    const auto& cone = speeds[k].fit.cone_deg;
+    s.max_cone_deg = cone.empty() ? 0.0 : *std::ranges::max_element(cone);
+    cal.speeds.push_back(std::move(s));
   }
   // Keep each speed's data next to its calibration while sorting.
   std::vector<std::size_t> order(speeds.size());
@@ -204,23 +281,31 @@ Result<FitResult> FitProbeCalibration(const ProbeDescription& probe,
     return MakeError(ErrorCode::kCancelled, "fit cancelled");
   }
   CalibrationPoints pooled;
+  CalibrationPoints pooled_clean;
   for (std::size_t idx = 0; idx < order.size(); ++idx) {
     const SpeedData& d = speeds[order[idx]];
-    SpeedFitReport r;
+    SpeedFitReport r = std::move(reports[order[idx]]);
     r.source = d.source;
     r.mach_nominal = d.mach_nominal;
     r.orders = cal.speeds[idx].Orders();
-    r.n_fit = d.fit.size();
-    r.low_denominator_fit_points = low[order[idx]];
+    r.methods = cal.speeds[idx].methods;
     const CalibrationPoints val = d.validation.WithMaxCone(options.validation_max_cone_deg);
     r.n_validation = val.size();
     if (val.size() > 0) {
-      auto rep = ValidateCalibration(cal, val, options.bin_width_deg);
+      auto rep = ValidateAndFlag(cal, val, d.source, options, r);
       if (!rep) return std::unexpected(rep.error());
-      r.validation = std::move(*rep);
+      Append(pooled_clean, *rep);
     } else {
       result.warnings.push_back(d.source + ": no validation points within " +
                                 std::to_string(options.validation_max_cone_deg) + " deg cone");
+    }
+    if (!r.flagged_fit.empty()) {
+      result.warnings.push_back(d.source + ": " + std::to_string(r.flagged_fit.size()) +
+                                " calibration points flagged as bad and left out of the fit");
+    }
+    if (!r.flagged_validation.empty()) {
+      result.warnings.push_back(d.source + ": " + std::to_string(r.flagged_validation.size()) +
+                                " validation points flagged as bad (reported with and without)");
     }
     if (r.low_denominator_fit_points > 0) {
       result.warnings.push_back(d.source + ": " + std::to_string(r.low_denominator_fit_points) +
@@ -237,7 +322,19 @@ Result<FitResult> FitProbeCalibration(const ProbeDescription& probe,
     if (!rep) return std::unexpected(rep.error());
     result.validation = std::move(*rep);
   }
-  result.gate = EvaluateGate(options.gate, result.validation);
+  result.validation_without_flagged = result.validation;
+  if (pooled_clean.size() != pooled.size() && pooled_clean.size() > 0) {
+    auto rep = ValidateCalibration(cal, pooled_clean, options.bin_width_deg);
+    if (!rep) return std::unexpected(rep.error());
+    result.validation_without_flagged = std::move(*rep);
+  }
+  GateVerdict verdict = EvaluateGate(options.gate, options.outliers.gate_without_flagged_validation
+                                                       ? result.validation_without_flagged
+                                                       : result.validation);
+  verdict.passed = verdict.passed && result.gate.passed;
+  verdict.failures.insert(verdict.failures.end(), result.gate.failures.begin(),
+                          result.gate.failures.end());
+  result.gate = std::move(verdict);
   ReportProgress(progress, 1.0, "done");
   return result;
 }

@@ -37,14 +37,39 @@ json OrdersToJson(const std::array<int, kSurfaceOutputCount>& orders) {
   return j;
 }
 
+json FlaggedToJson(const std::vector<FlaggedPoint>& points) {
+  json out = json::array();
+  for (const FlaggedPoint& p : points) {
+    out.push_back(json{{"line", p.line},
+                       {"alpha_deg", Num(p.alpha_deg)},
+                       {"beta_deg", Num(p.beta_deg)},
+                       {"quantity", p.quantity},
+                       {"residual", Num(p.residual)},
+                       {"robust_sigma", Num(p.score)},
+                       {"reason", p.reason}});
+  }
+  return out;
+}
+
 json SpeedReportToJson(const SpeedFitReport& r) {
+  json methods = json::object(), loo = json::object();
+  for (int k = 0; k < kSurfaceOutputCount; ++k) {
+    const std::string name(OutputName(k));
+    methods[name] = std::string(ToString(r.methods[k]));
+    loo[name] = {{"poly", Num(r.loo_rmse_poly[k])}, {"local", Num(r.loo_rmse_local[k])}};
+  }
   return json{{"source", r.source},
               {"mach_nominal", Num(r.mach_nominal)},
               {"orders", OrdersToJson(r.orders)},
+              {"methods", methods},
+              {"leave_one_out_rmse", loo},
               {"n_fit", r.n_fit},
               {"n_validation", r.n_validation},
               {"low_denominator_fit_points", r.low_denominator_fit_points},
-              {"validation", ValidationToJson(r.validation)}};
+              {"flagged_fit_points", FlaggedToJson(r.flagged_fit)},
+              {"flagged_validation_points", FlaggedToJson(r.flagged_validation)},
+              {"validation", ValidationToJson(r.validation)},
+              {"validation_without_flagged", ValidationToJson(r.validation_without_flagged)}};
 }
 
 Result<ErrorStats> StatsFromJson(const json_support::Reader& rd, const json& j,
@@ -142,6 +167,63 @@ Result<SpeedFitReport> SpeedReportFromJson(const json_support::Reader& rd, const
   auto v = ValidationFromJson(rd, **val, path + ".validation");
   if (!v) return std::unexpected(v.error());
   r.validation = std::move(*v);
+  r.validation_without_flagged = r.validation;
+  if (j.contains("validation_without_flagged")) {
+    auto c = ValidationFromJson(rd, j["validation_without_flagged"],
+                                path + ".validation_without_flagged");
+    if (!c) return std::unexpected(c.error());
+    r.validation_without_flagged = std::move(*c);
+  }
+  r.loo_rmse_poly.fill(kNotAvailable);
+  r.loo_rmse_local.fill(kNotAvailable);
+  if (j.contains("leave_one_out_rmse")) {
+    const json& loo = j["leave_one_out_rmse"];
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      const std::string name(OutputName(k));
+      const std::string lp = path + ".leave_one_out_rmse." + name;
+      if (!loo.contains(name)) return rd.Fail(lp, "missing");
+      for (auto [slot, key] :
+           {std::pair{&r.loo_rmse_poly[k], "poly"}, std::pair{&r.loo_rmse_local[k], "local"}}) {
+        auto v = rd.OptionalNumber(loo[name], lp, key, kNotAvailable);
+        if (!v) return std::unexpected(v.error());
+        *slot = *v;
+      }
+    }
+  }
+  r.methods.fill(SurfaceMethod::kPolynomial);
+  if (j.contains("methods")) {
+    for (int k = 0; k < kSurfaceOutputCount; ++k) {
+      const std::string name(OutputName(k));
+      auto text = rd.String(j["methods"], path + ".methods", name.c_str());
+      if (!text) return std::unexpected(text.error());
+      auto m = ParseSurfaceMethod(*text);
+      if (!m) return rd.Fail(path + ".methods." + name, m.error().message);
+      r.methods[k] = *m;
+    }
+  }
+  for (auto [list, key] : {std::pair{&r.flagged_fit, "flagged_fit_points"},
+                           std::pair{&r.flagged_validation, "flagged_validation_points"}}) {
+    if (!j.contains(key)) continue;
+    const json& a = j[key];
+    const std::string ap = path + "." + key;
+    if (!a.is_array()) return rd.Fail(ap, "expected an array");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string pp = ap + "[" + std::to_string(i) + "]";
+      auto line = rd.Integer(a[i], pp, "line");
+      auto al = rd.Number(a[i], pp, "alpha_deg");
+      auto be = rd.Number(a[i], pp, "beta_deg");
+      auto res = rd.Number(a[i], pp, "residual");
+      auto sig = rd.Number(a[i], pp, "robust_sigma");
+      auto why = rd.String(a[i], pp, "reason");
+      for (const auto* e : {&al, &be, &res, &sig}) {
+        if (!*e) return std::unexpected(e->error());
+      }
+      if (!line) return std::unexpected(line.error());
+      if (!why) return std::unexpected(why.error());
+      list->push_back(
+          {*line, r.source, *al, *be, rd.OptionalString(a[i], "quantity"), *res, *sig, *why});
+    }
+  }
   return r;
 }
 

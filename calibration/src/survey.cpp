@@ -126,9 +126,17 @@ Result<Survey> SurveyFiles(const std::vector<std::filesystem::path>& files,
     row.n_fit = fit->n_fit;
     row.n_validation = fit->n_validation;
     row.orders = fit->speeds.front().orders;
+    row.methods = fit->speeds.front().methods;
+    for (const SpeedFitReport& r : fit->speeds) {
+      row.flagged_fit += r.flagged_fit.size();
+      row.flagged_validation += r.flagged_validation.size();
+    }
     row.alpha_deg = fit->validation.alpha_deg;
     row.beta_deg = fit->validation.beta_deg;
     row.q_rel = fit->validation.q_rel;
+    row.alpha_deg_clean = fit->validation_without_flagged.alpha_deg;
+    row.beta_deg_clean = fit->validation_without_flagged.beta_deg;
+    row.q_rel_clean = fit->validation_without_flagged.q_rel;
     out.rows.push_back(std::move(row));
   }
   out.summary = Summarise(out.rows, limits, false);
@@ -179,6 +187,11 @@ Result<Survey> SurveyMultiSpeed(const std::vector<std::filesystem::path>& files,
     row.n_fit = fit->n_fit;
     row.n_validation = val.size();
     row.orders = fit->speeds.front().orders;
+    row.methods = fit->speeds.front().methods;
+    for (const SpeedFitReport& r : fit->speeds) {
+      row.flagged_fit += r.flagged_fit.size();
+      row.flagged_validation += r.flagged_validation.size();
+    }
     row.alpha_deg = rep->alpha_deg;
     row.beta_deg = rep->beta_deg;
     row.q_rel = rep->q_rel;

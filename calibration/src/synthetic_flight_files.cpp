@@ -20,6 +20,10 @@ Result<FitResult> CalibrateSimulatedProbe(const sim::FlightSimulationOptions& op
   mc.step_deg = 2.0;
   mc.speeds_m_s = {12.0, 17.0, 22.0, 27.0};
   mc.serial = "SIM-hemisphere";
+  // Polynomial surfaces, as the flight-chain studies of issue 24 were measured with: a
+  // simulated flight is applied at 1 kHz, where the local surfaces' solve per sample costs
+  // seconds (docs/PERFORMANCE.md); the model's surfaces are smooth, so little is lost.
+  mc.fit.method = SurfaceMethod::kPolynomial;
   return CalibrateProbeModel(
       [&](double a, double b, double q) { return hemisphere.PressuresDeg(a, b, q, 0.0); }, mc);
 }

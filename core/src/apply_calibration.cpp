@@ -280,12 +280,18 @@ class Applier {
       blk.v[b] = scale * tb;
       blk.w[b] = scale * ta;
       blk.static_abs[b] = std::isfinite(blk.reference[b]) ? blk.p_abs[b] : kNotAvailable;
-      // A sample whose outputs are not finite, or whose absolute static pressure lies at or
-      // below vacuum, is unresolved (flag 8), never a number with a lesser flag (issue 17).
-      const bool resolved =
-          std::isfinite(blk.speed[b]) && std::isfinite(blk.u[b]) && std::isfinite(blk.v[b]) &&
-          std::isfinite(blk.w[b]) && std::isfinite(blk.total[b]) && std::isfinite(blk.static_[b]) &&
-          std::isfinite(blk.q[b]) && (!std::isfinite(blk.reference[b]) || blk.p_abs[b] > 0.0);
+      // A sample whose outputs are not finite, or whose absolute static pressure, or any hole's
+      // absolute pressure, lies at or below vacuum, is unresolved (flag 8), never a number with
+      // a lesser flag (issue 17; the hole's own pressure does not depend on the surface, which
+      // a local surface extrapolates to finite values where a polynomial does not).
+      const HolePressures& h = blk.hp[b];
+      const double lowest = std::min({h.centre, h.right, h.left, h.down, h.up});
+      const bool above_vacuum = !std::isfinite(blk.reference[b]) ||
+                                (blk.p_abs[b] > 0.0 && lowest + blk.reference[b] > 0.0);
+      const bool resolved = std::isfinite(blk.speed[b]) && std::isfinite(blk.u[b]) &&
+                            std::isfinite(blk.v[b]) && std::isfinite(blk.w[b]) &&
+                            std::isfinite(blk.total[b]) && std::isfinite(blk.static_[b]) &&
+                            std::isfinite(blk.q[b]) && above_vacuum;
       if (!resolved) {
         for (double* column :
              {&blk.surf[0][b], &blk.surf[1][b], &blk.total[b], &blk.static_[b], &blk.q[b],

@@ -183,6 +183,7 @@ Result<LocalSurface> LocalSurface::Build(const SurfaceSamples& samples, const In
 
   // Leave-one-out: every candidate is judged at every point with that point removed.
   Eigen::MatrixXd sse = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(candidates.size()), m);
+  std::vector<Eigen::MatrixXd> residuals(candidates.size(), Eigen::MatrixXd(n, m));
   std::vector<int> idx;
   for (int i = 0; i < n; ++i) {
     s.Nearest(s.xs_[i], s.ys_[i], k_max, i, idx);
@@ -191,6 +192,8 @@ Result<LocalSurface> LocalSurface::Build(const SurfaceSamples& samples, const In
       const Eigen::RowVectorXd est = SolveCentre(s.xs_[i], s.ys_[i], s.xs_, s.ys_, nb,
                                                  candidates[c].degree, Gather(s.values_, nb, -1));
       const Eigen::RowVectorXd err = est - s.values_.row(i);
+      residuals[c].row(i) = err.unaryExpr(
+          [](double e) { return std::isfinite(e) ? e : std::numeric_limits<double>::infinity(); });
       for (int j = 0; j < m; ++j) {
         sse(static_cast<Eigen::Index>(c), j) +=
             std::isfinite(err(j)) ? err(j) * err(j) : std::numeric_limits<double>::infinity();
@@ -199,16 +202,13 @@ Result<LocalSurface> LocalSurface::Build(const SurfaceSamples& samples, const In
   }
   s.settings_.assign(m, candidates.front());
   s.loo_rmse_.assign(m, std::numeric_limits<double>::infinity());
+  s.loo_residuals_.resize(n, m);
   for (int j = 0; j < m; ++j) {
-    if (options.fixed.size() == static_cast<std::size_t>(m)) {
-      s.settings_[j] = options.fixed[j];
-      s.loo_rmse_[j] = std::sqrt(sse(j, j) / n);
-      continue;
-    }
-    Eigen::Index best = 0;
-    sse.col(j).minCoeff(&best);
+    Eigen::Index best = j;
+    if (options.fixed.size() != static_cast<std::size_t>(m)) sse.col(j).minCoeff(&best);
     s.settings_[j] = candidates[static_cast<std::size_t>(best)];
     s.loo_rmse_[j] = std::sqrt(sse(best, j) / n);
+    s.loo_residuals_.col(j) = residuals[static_cast<std::size_t>(best)].col(j);
   }
   return s;
 }
@@ -224,6 +224,26 @@ void LocalSurface::Evaluate(double x, double y, std::span<double> out) const {
     const std::span<const int> nb(idx.data(), static_cast<std::size_t>(settings_[j].neighbours));
     out[j] = SolveCentre(xs, ys, xs_, ys_, nb, settings_[j].degree, Gather(values_, nb, j))(0);
   }
+}
+
+Eigen::MatrixXd LocalSurface::LeaveOneOutResiduals() const {
+  if (loo_residuals_.size() > 0) return loo_residuals_;
+  const auto n = static_cast<int>(xs_.size());
+  Eigen::MatrixXd out(n, outputs());
+  int k_max = 0;
+  for (const auto& s : settings_) k_max = std::max(k_max, s.neighbours);
+  std::vector<int> idx;
+  for (int i = 0; i < n; ++i) {
+    Nearest(xs_[i], ys_[i], k_max, i, idx);
+    for (int j = 0; j < outputs(); ++j) {
+      const std::span<const int> nb(idx.data(), static_cast<std::size_t>(settings_[j].neighbours));
+      const double est =
+          SolveCentre(xs_[i], ys_[i], xs_, ys_, nb, settings_[j].degree, Gather(values_, nb, j))(0);
+      out(i, j) =
+          std::isfinite(est) ? est - values_(i, j) : std::numeric_limits<double>::infinity();
+    }
+  }
+  return out;
 }
 
 void LocalSurface::BuildTree() {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace probecal {
 
@@ -13,14 +14,59 @@ std::string_view OutputName(int output) {
 }
 
 std::string_view ToString(SurfaceMethod method) {
-  return method == SurfaceMethod::kLocal ? "local" : "poly";
+  switch (method) {
+    case SurfaceMethod::kLocal:
+      return "local";
+    case SurfaceMethod::kAuto:
+      return "auto";
+    case SurfaceMethod::kPolynomial:
+      break;
+  }
+  return "poly";
 }
 
 Result<SurfaceMethod> ParseSurfaceMethod(std::string_view text) {
   if (text == "poly" || text == "polynomial") return SurfaceMethod::kPolynomial;
   if (text == "local") return SurfaceMethod::kLocal;
+  if (text == "auto") return SurfaceMethod::kAuto;
   return MakeError(ErrorCode::kInvalidArgument,
-                   "unknown method '" + std::string(text) + "' (expected poly or local)");
+                   "unknown method '" + std::string(text) + "' (expected auto, poly or local)");
+}
+
+std::string MethodsToText(const OutputMethods& methods) {
+  if (std::ranges::count(methods, methods[0]) == kSurfaceOutputCount) {
+    return std::string(ToString(methods[0]));
+  }
+  std::string out;
+  for (SurfaceMethod m : methods) out += (out.empty() ? "" : "/") + std::string(ToString(m));
+  return out;
+}
+
+Result<OutputMethods> ParseMethods(std::string_view text) {
+  OutputMethods out{};
+  std::vector<std::string_view> parts;
+  for (std::size_t at = 0;;) {
+    const std::size_t slash = text.find('/', at);
+    parts.push_back(text.substr(at, slash == std::string_view::npos ? slash : slash - at));
+    if (slash == std::string_view::npos) break;
+    at = slash + 1;
+  }
+  if (parts.size() != 1 && parts.size() != kSurfaceOutputCount) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "method '" + std::string(text) +
+                         "': expected poly, local or one per output (alpha/beta/cp_total/"
+                         "cp_static)");
+  }
+  for (int j = 0; j < kSurfaceOutputCount; ++j) {
+    auto m = ParseSurfaceMethod(parts[parts.size() == 1 ? 0 : j]);
+    if (!m) return std::unexpected(m.error());
+    if (*m == SurfaceMethod::kAuto) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "method 'auto' is a fit option; a calibration stores poly or local");
+    }
+    out[j] = *m;
+  }
+  return out;
 }
 
 std::string_view ToString(SpeedVariable variable) {
@@ -44,10 +90,23 @@ Result<SpeedVariable> ParseSpeedVariable(std::string_view text) {
                                                     "' (expected mach, reynolds or q)");
 }
 
+bool SpeedCalibration::UsesPolynomials() const {
+  return std::ranges::count(methods, SurfaceMethod::kPolynomial) > 0;
+}
+
+bool SpeedCalibration::UsesLocal() const {
+  return std::ranges::count(methods, SurfaceMethod::kLocal) > 0;
+}
+
+std::string_view SpeedCalibration::MethodLabel() const {
+  if (UsesPolynomials() && UsesLocal()) return "mixed";
+  return UsesLocal() ? "local" : "poly";
+}
+
 std::array<int, kSurfaceOutputCount> SpeedCalibration::Orders() const {
   std::array<int, kSurfaceOutputCount> orders{};
   for (int j = 0; j < kSurfaceOutputCount; ++j) {
-    if (method == SurfaceMethod::kLocal) {
+    if (methods[j] == SurfaceMethod::kLocal) {
       orders[j] = local ? local->settings()[j].degree : 0;
     } else {
       orders[j] = surfaces[j].order;
@@ -57,14 +116,21 @@ std::array<int, kSurfaceOutputCount> SpeedCalibration::Orders() const {
 }
 
 Status SpeedCalibration::Validate() const {
-  if (method == SurfaceMethod::kPolynomial) {
+  for (int j = 0; j < kSurfaceOutputCount; ++j) {
+    if (methods[j] != SurfaceMethod::kPolynomial && methods[j] != SurfaceMethod::kLocal) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       std::string(OutputName(j)) + ": method must be poly or local");
+    }
+  }
+  if (UsesPolynomials()) {
     for (int j = 0; j < kSurfaceOutputCount; ++j) {
       if (auto ok = surfaces[j].Validate(); !ok) {
         return MakeError(ErrorCode::kInvalidArgument,
                          std::string(OutputName(j)) + ": " + ok.error().message);
       }
     }
-  } else if (!local || local->outputs() != kSurfaceOutputCount) {
+  }
+  if (UsesLocal() && (!local || local->outputs() != kSurfaceOutputCount)) {
     return MakeError(ErrorCode::kInvalidArgument, "local calibration has no point set");
   }
   const FlowConditions& c = conditions;

@@ -45,7 +45,7 @@ void SumTerms(const double (*lx)[kBlock], const double (*ly)[kBlock],
 }  // namespace
 
 SpeedEvaluator::SpeedEvaluator(const SpeedCalibration& speed) : speed_(&speed) {
-  if (speed.method != SurfaceMethod::kPolynomial) return;
+  if (speed.UsesLocal()) return;
   shared_ = true;
   for (const auto& s : speed.surfaces) {
     order_ = std::max(order_, s.order);
@@ -58,12 +58,13 @@ SpeedEvaluator::SpeedEvaluator(const SpeedCalibration& speed) : speed_(&speed) {
 }
 
 void SpeedEvaluator::Evaluate(double cp_yaw, double cp_pitch, double* out) const {
-  if (speed_->method == SurfaceMethod::kLocal) {
+  if (speed_->UsesLocal()) {
     speed_->local->Evaluate(cp_yaw, cp_pitch, std::span<double>(out, kSurfaceOutputCount));
-    return;
   }
   for (int j = 0; j < kSurfaceOutputCount; ++j) {
-    out[j] = speed_->surfaces[j].Evaluate(cp_yaw, cp_pitch);
+    if (speed_->methods[j] == SurfaceMethod::kPolynomial) {
+      out[j] = speed_->surfaces[j].Evaluate(cp_yaw, cp_pitch);
+    }
   }
 }
 

@@ -226,4 +226,33 @@ Result<std::vector<PolynomialSurface>> FitPolynomialSurfaces(const SurfaceSample
   return surfaces;
 }
 
+Result<Eigen::MatrixXd> PolynomialLeaveOneOutResiduals(const SurfaceSamples& s,
+                                                       const InputScaling& scaling,
+                                                       std::span<const int> orders) {
+  auto surfaces = FitPolynomialSurfaces(s, scaling, orders);  // checks samples, orders, rank
+  if (!surfaces) return std::unexpected(surfaces.error());
+  const int top = *std::ranges::max_element(orders);
+  const std::size_t n = s.x.size();
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  const Eigen::MatrixXd a = DesignMatrix(top, s, scaling, all);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
+  // Thin Q: its leading t columns span the order whose basis has t terms (nested bases).
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(a.rows(), TermCount(top));
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(orders.size()));
+  for (std::size_t j = 0; j < orders.size(); ++j) {
+    const PolynomialSurface& surface = (*surfaces)[j];
+    const int t = TermCount(orders[j]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto r = static_cast<Eigen::Index>(i);
+      const double h = q.row(r).head(t).squaredNorm();
+      const double fitted = surface.Evaluate(s.x[i], s.y[i]);
+      const double e = fitted - (*s.outputs)(r, static_cast<Eigen::Index>(j));
+      out(r, static_cast<Eigen::Index>(j)) =
+          h < 1.0 - 1e-12 ? e / (1.0 - h) : std::numeric_limits<double>::infinity();
+    }
+  }
+  return out;
+}
+
 }  // namespace probecal

@@ -8,6 +8,10 @@ add_dependencies(probecal_cli_tests probecal)
 # Issue #2 acceptance 1 as a user runs it: the documented survey command over the fixtures.
 add_test(NAME cli.survey_aeroprobe_fleet
   COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328)
+# Issue 21 acceptance 1: the default method (auto) gives a median alpha/beta RMSE <= 0.022 deg.
+add_test(NAME cli.survey_auto_issue21
+  COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328
+          --method auto --median-angle-limit 0.022)
 # Issue #2 acceptance 3: M 0.10 + M 0.20 calibrations judged at M 0.15, median <= 0.06 deg.
 add_test(NAME cli.survey_multispeed
   COMMAND probecal survey --pcf-dir ${PROBECAL_TEST_DATA_DIR}/calibration/aeroprobe-nasa-16328

@@ -26,7 +26,7 @@ TEST_F(Cli, LibraryVersionsCompareExportImportApply) {
   ASSERT_EQ(
       Probecal("import pcf '" + kData + "16328-12/16328-12_M100.csv' --probe Spock" + db).code, 0);
   // Kirk v1 from both speeds (poly), v2 from the same sweeps with the local method; Spock v1.
-  const CommandResult v1 = Probecal("fit --probe Kirk" + db);
+  const CommandResult v1 = Probecal("fit --probe Kirk --method poly" + db);
   ASSERT_EQ(v1.code, 0) << v1.err;
   EXPECT_NE(v1.out.find("stored as Kirk version 1"), std::string::npos) << v1.out;
   ASSERT_EQ(Probecal("fit --probe Kirk --method local" + db).code, 0);

@@ -119,6 +119,9 @@ BENCHMARK_CAPTURE(BM_FitProbeCalibrationAeroprobe, poly, SurfaceMethod::kPolynom
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitProbeCalibrationAeroprobe, local, SurfaceMethod::kLocal)
     ->Unit(benchmark::kMillisecond);
+// Issue 21's target: the default fit (auto: both methods and the outlier pass) <= 50 ms.
+BENCHMARK_CAPTURE(BM_FitProbeCalibrationAeroprobe, auto, SurfaceMethod::kAuto)
+    -> Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace probecal::bench

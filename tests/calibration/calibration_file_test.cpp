@@ -55,7 +55,7 @@ TEST(CalibrationFile, RoundTripAppliesBitForBit) {
     ASSERT_TRUE(doc) << doc.error().ToString();
     EXPECT_EQ(doc->calibration.probe.serial, "16328-8");
     EXPECT_EQ(doc->calibration.speeds.size(), 2U);
-    EXPECT_EQ(doc->calibration.speeds[0].method, method);
+    EXPECT_EQ(doc->calibration.speeds[0].methods[0], method);
     EXPECT_EQ(doc->provenance.sources.at(0).sha256, "00ff");
     ASSERT_TRUE(doc->validation);
     EXPECT_EQ(doc->validation->alpha_deg.rmse, fit.validation.alpha_deg.rmse);
@@ -76,7 +76,8 @@ TEST(CalibrationFile, FitSummaryHasTheDocumentedKeys) {
       ASSERT_TRUE(j["validation"][out][stat].is_number()) << out << "." << stat;
     }
   }
-  EXPECT_EQ(j["n_fit"], 490);
+  // Points flagged by the outlier pass (issue 21) are not fitted; together they are the file's 490.
+  EXPECT_EQ(j["n_fit"].get<int>() + static_cast<int>(fit.speeds[0].flagged_fit.size()), 490);
   EXPECT_EQ(j["n_validation"], 95);
   EXPECT_TRUE(j["orders"]["alpha_deg"].is_number_integer());
   EXPECT_DOUBLE_EQ(j["validation"]["q_rel"]["rmse"].get<double>(), fit.validation.q_rel.rmse);

@@ -28,6 +28,7 @@ Inputs Load() {
 
 FitOptions Order5() {
   FitOptions o;
+  o.method = SurfaceMethod::kPolynomial;
   o.order = 5;  // fixed, so the spread is the surfaces' response to the pressures alone
   return o;
 }

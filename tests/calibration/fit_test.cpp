@@ -51,6 +51,7 @@ TEST(Fit, PlainOrderFiveReproducesTheQuotedWorstFile) {
   ProbeDescription probe;
   const SpeedData d = Load(2, 200, &probe);
   FitOptions o;
+  o.method = SurfaceMethod::kPolynomial;
   o.order = 5;
   auto fit = FitProbeCalibration(probe, {d}, o);
   ASSERT_TRUE(fit) << fit.error().ToString();
@@ -95,6 +96,7 @@ TEST(Fit, InvalidOptionsAreRefused) {
   ProbeDescription probe;
   const SpeedData d = Load(5, 100, &probe);
   FitOptions o;
+  o.method = SurfaceMethod::kPolynomial;
   o.order = 9;
   EXPECT_FALSE(FitProbeCalibration(probe, {d}, o));
   o.order = 4;

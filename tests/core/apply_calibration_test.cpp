@@ -43,11 +43,11 @@ Direct DirectEvaluation(const ProbeCalibration& cal, const HolePressures& p) {
   const ProbeCoefficients c = ComputeCoefficients(cal.coefficients, p);
   const SpeedCalibration& s = cal.speeds.front();
   double v[kSurfaceOutputCount];
-  if (s.method == SurfaceMethod::kLocal) {
-    s.local->Evaluate(c.cp_yaw, c.cp_pitch, v);
-  } else {
-    for (int j = 0; j < kSurfaceOutputCount; ++j)
+  if (s.UsesLocal()) s.local->Evaluate(c.cp_yaw, c.cp_pitch, v);
+  for (int j = 0; j < kSurfaceOutputCount; ++j) {
+    if (s.methods[j] == SurfaceMethod::kPolynomial) {
       v[j] = s.surfaces[j].Evaluate(c.cp_yaw, c.cp_pitch);
+    }
   }
   const TotalStatic ts = ReconstructTotalStatic(c, p.centre, v[2], v[3]);
   return {v[0], v[1], ts.total, ts.static_};

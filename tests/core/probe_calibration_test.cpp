@@ -125,7 +125,7 @@ TEST(ProbeCalibration, ValidateRejectsBadValues) {
   EXPECT_TRUE(broken([](ProbeCalibration& c) { c.speeds[0].max_cone_deg = 90.0; }));
   EXPECT_TRUE(broken([](ProbeCalibration& c) { c.speeds[0].surfaces[2].coefficients.pop_back(); }));
   EXPECT_TRUE(broken([](ProbeCalibration& c) { c.speeds[0].surfaces[1].coefficients[0] = kNaN; }));
-  EXPECT_TRUE(broken([](ProbeCalibration& c) { c.speeds[0].method = SurfaceMethod::kLocal; }));
+  EXPECT_TRUE(broken([](ProbeCalibration& c) { c.speeds[0].SetMethod(SurfaceMethod::kLocal); }));
   EXPECT_TRUE(broken([](ProbeCalibration& c) { c.probe.hole_count = 7; }));
   // A single speed needs no speed value.
   EXPECT_FALSE(broken([](ProbeCalibration& c) {

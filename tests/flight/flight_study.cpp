@@ -242,8 +242,10 @@ Result<Prepared> PrepareIndependent(const CaseSettings& settings) {
   auto pcf = calibration::ReadPcfFile(p.dir / "probe.pcf");
   if (!pcf) return std::unexpected(pcf.error());
   const ProbeDescription probe = calibration::ProbeFromPcf(*pcf);
+  calibration::FitOptions fit_options;
+  fit_options.method = SurfaceMethod::kPolynomial;  // as the issue 24 studies were measured
   auto fit = calibration::FitProbeCalibration(
-      probe, {calibration::SpeedDataFromPcf(*pcf, probe.ports)}, calibration::FitOptions{});
+      probe, {calibration::SpeedDataFromPcf(*pcf, probe.ports)}, fit_options);
   if (!fit) return std::unexpected(fit.error());
   p.calibration = fit->calibration;
   auto config = flight::ReadFlightConfig(p.dir / "flight.json");

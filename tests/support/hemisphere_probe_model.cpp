@@ -73,7 +73,7 @@ Result<SpeedCalibration> FitPolynomialSpeed(const CalibrationPoints& points,
   if (!surfaces) return std::unexpected(surfaces.error());
   SpeedCalibration speed;
   speed.conditions = conditions;
-  speed.method = SurfaceMethod::kPolynomial;
+  speed.SetMethod(SurfaceMethod::kPolynomial);
   for (int j = 0; j < kSurfaceOutputCount; ++j) speed.surfaces[j] = (*surfaces)[j];
   speed.max_cone_deg = points.max_cone_deg;
   speed.n_fit = static_cast<int>(points.cp_yaw.size());
@@ -86,7 +86,7 @@ SpeedCalibration LocalSpeedFrom(LocalSurface local, const CalibrationPoints& poi
                                 const FlowConditions& conditions) {
   SpeedCalibration speed;
   speed.conditions = conditions;
-  speed.method = SurfaceMethod::kLocal;
+  speed.SetMethod(SurfaceMethod::kLocal);
   speed.local = std::make_shared<const LocalSurface>(std::move(local));
   speed.max_cone_deg = points.max_cone_deg;
   speed.n_fit = static_cast<int>(points.cp_yaw.size());

@@ -127,10 +127,66 @@ void DrawSpider(PlotView* plot, const std::vector<calibration::SweepPoint>& poin
   plot->replot();
 }
 
+namespace {
+
+// A local surface over its points' range, masked as the polynomial ones are (inside the
+// calibrated cone, and so is the straight line to the cell from the centre of the range), the
+// line judged on the grid itself: a local surface costs a small solve per evaluation.
+bool DrawLocalSurface(PlotView* plot, const SpeedCalibration& speed, SurfaceOutput output,
+                      const QString& title) {
+  if (!speed.local) return false;
+  const InputScaling& s = speed.local->scaling();
+  constexpr int kCells = 121;
+  auto* map = NewColorMap(plot, title);
+  map->data()->setSize(kCells, kCells);
+  map->data()->setRange(QCPRange(s.centre[0] - s.half_range[0], s.centre[0] + s.half_range[0]),
+                        QCPRange(s.centre[1] - s.half_range[1], s.centre[1] + s.half_range[1]));
+  double v[kSurfaceOutputCount];
+  std::vector<char> within(kCells * kCells);
+  std::vector<double> value(kCells * kCells);
+  for (int i = 0; i < kCells; ++i) {
+    for (int j = 0; j < kCells; ++j) {
+      double cx = 0.0, cy = 0.0;
+      map->data()->cellToCoord(i, j, &cx, &cy);
+      speed.local->Evaluate(cx, cy, v);
+      const FlowAngles f{units::DegToRad(v[0]), units::DegToRad(v[1])};
+      const double cone = units::RadToDeg(ConeRollFromFlowAngles(f).cone_rad);
+      within[i * kCells + j] = std::isfinite(cone) && cone <= speed.max_cone_deg + 1.0;
+      value[i * kCells + j] = v[static_cast<int>(output)];
+    }
+  }
+  int ci = 0, cj = 0;
+  map->data()->coordToCell(s.centre[0], s.centre[1], &ci, &cj);
+  constexpr int kRaySteps = 24;
+  for (int i = 0; i < kCells; ++i) {
+    for (int j = 0; j < kCells; ++j) {
+      bool inside = within[i * kCells + j] != 0;
+      for (int k = 1; k < kRaySteps && inside; ++k) {
+        const double f = static_cast<double>(k) / kRaySteps;
+        const int ri = static_cast<int>(std::lround(ci + f * (i - ci)));
+        const int rj = static_cast<int>(std::lround(cj + f * (j - cj)));
+        inside = within[std::clamp(ri, 0, kCells - 1) * kCells + std::clamp(rj, 0, kCells - 1)];
+      }
+      map->data()->setCell(i, j, inside ? value[i * kCells + j] : kNaN);
+    }
+  }
+  SetFiniteDataRange(map, false);
+  plot->xAxis->setLabel(QObject::tr("Cp_yaw"));
+  plot->yAxis->setLabel(QObject::tr("Cp_pitch"));
+  plot->rescaleAxes();
+  plot->replot();
+  return true;
+}
+
+}  // namespace
+
 bool DrawCoefficientSurface(PlotView* plot, const SpeedCalibration& speed, SurfaceOutput output,
                             const QString& title) {
   Reset(plot);
-  if (speed.method != SurfaceMethod::kPolynomial) return false;
+  if (speed.methods[static_cast<int>(output)] == SurfaceMethod::kLocal) {
+    return DrawLocalSurface(plot, speed, output, title);
+  }
+  if (!speed.UsesPolynomials()) return false;
   const auto& alpha = speed.surfaces[static_cast<int>(SurfaceOutput::kAlpha)];
   const auto& beta = speed.surfaces[static_cast<int>(SurfaceOutput::kBeta)];
   const auto& surface = speed.surfaces[static_cast<int>(output)];

@@ -1,6 +1,7 @@
 #include "probecal/ui/calibration_report.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "probecal/ui/calibration_plots.hpp"
 #include "probecal/ui/plot_view.hpp"
@@ -39,6 +40,37 @@ void ValidationTable(ReportWriter& r, const ValidationReport& v) {
                     QString::number(o.e->invalid)});
   }
   r.table(rows, {0.22, 0.1, 0.13, 0.13, 0.13, 0.13, 0.16});
+}
+
+QString MethodLetter(SurfaceMethod m) {
+  return m == SurfaceMethod::kLocal ? QStringLiteral("l") : QStringLiteral("p");
+}
+
+// Issue 21: the points the outlier pass flagged, and the validation without the flagged ones.
+void FlaggedPoints(ReportWriter& r, const std::vector<calibration::SpeedFitReport>& reports) {
+  QList<QStringList> rows{{QStringLiteral("file"), QStringLiteral("line"), QStringLiteral("alpha"),
+                           QStringLiteral("beta"), QStringLiteral("set"),
+                           QStringLiteral("reason")}};
+  for (const auto& s : reports) {
+    for (auto [list, set] : {std::pair{&s.flagged_fit, "left out of the fit"},
+                             std::pair{&s.flagged_validation, "validation"}}) {
+      for (const auto& p : *list) {
+        rows.push_back({Str(std::filesystem::path(s.source).filename().string()),
+                        QString::number(p.line), Num(p.alpha_deg, 2), Num(p.beta_deg, 2),
+                        QString::fromLatin1(set), Str(p.reason)});
+      }
+    }
+  }
+  if (rows.size() == 1) return;
+  r.heading(QStringLiteral("Points flagged as bad"));
+  r.table(rows, {0.2, 0.07, 0.08, 0.08, 0.17, 0.4});
+  for (const auto& s : reports) {
+    if (s.flagged_validation.empty()) continue;
+    r.paragraph(QStringLiteral("%1 without its %2 flagged validation point(s):")
+                    .arg(Str(std::filesystem::path(s.source).filename().string()))
+                    .arg(s.flagged_validation.size()));
+    ValidationTable(r, s.validation_without_flagged);
+  }
 }
 
 }  // namespace
@@ -84,18 +116,26 @@ std::unique_ptr<ReportWriter> BuildCalibrationReport(const calibration::Calibrat
          Num(c.temperature_k, 1), Num(c.density_kg_m3, 4), Num(c.speed_m_s, 2),
          std::isfinite(c.reynolds) ? QString::number(c.reynolds, 'g', 3) : QStringLiteral("-"),
          QString::number(s.n_fit), Num(s.max_cone_deg, 1),
-         QStringLiteral("%1/%2/%3/%4").arg(o[0]).arg(o[1]).arg(o[2]).arg(o[3])});
+         QStringLiteral("%1%5/%2%6/%3%7/%4%8")
+             .arg(o[0])
+             .arg(o[1])
+             .arg(o[2])
+             .arg(o[3])
+             .arg(MethodLetter(s.methods[0]), MethodLetter(s.methods[1]),
+                  MethodLetter(s.methods[2]), MethodLetter(s.methods[3]))});
   }
   r->table(conditions, {0.15, 0.08, 0.08, 0.07, 0.08, 0.08, 0.1, 0.07, 0.08, 0.21});
   r->paragraph(
       QStringLiteral("rho in kg/m3; fit: fit points; cone: widest calibrated cone angle "
                      "(deg); orders of the alpha, beta, Cp_total and Cp_static "
-                     "surfaces."));
+                     "surfaces, p = polynomial order, l = local degree (chosen per output by "
+                     "leave-one-out cross-validation with method auto)."));
 
   if (doc.validation) {
     r->heading(QStringLiteral("Validation on points the fit never saw"));
     ValidationTable(*r, *doc.validation);
   }
+  FlaggedPoints(*r, doc.speed_reports);
   for (const auto& w : doc.warnings) r->paragraph(QStringLiteral("Warning: ") + Str(w));
   if (doc.uncertainty) {
     const auto& u = *doc.uncertainty;
@@ -120,7 +160,6 @@ std::unique_ptr<ReportWriter> BuildCalibrationReport(const calibration::Calibrat
   }
   for (std::size_t k = 0; k < cal.speeds.size() && k < 3; ++k) {
     const auto& s = cal.speeds[k];
-    if (s.method != SurfaceMethod::kPolynomial) continue;
     r->heading(QStringLiteral("Fitted surfaces at Mach %1").arg(Num(s.conditions.mach, 3)));
     std::vector<std::unique_ptr<PlotView>> row;
     row.push_back(NewPlot());

@@ -1,5 +1,7 @@
 #include "probecal/ui/fit_panel.hpp"
 
+#include <algorithm>
+
 #include <QComboBox>
 #include <QCoreApplication>
 #include <QDateTime>
@@ -33,6 +35,7 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   definition_->addItem(tr("Treaster-Yocum"));
   definition_->addItem(tr("wide angle (smoothed lower-of-pair)"));
   method_ = new QComboBox(this);
+  method_->addItem(tr("automatic (the better by cross-validation, per output)"));
   method_->addItem(tr("polynomial surfaces"));
   method_->addItem(tr("local weighted least squares"));
   order_ = new QSpinBox(this);
@@ -112,7 +115,9 @@ calibration::FitOptions FitPanel::options() const {
   calibration::FitOptions o;
   o.coefficients = definition_->currentIndex() == 1 ? CoefficientDefinition::kWideAngle
                                                     : CoefficientDefinition::kTreasterYocum;
-  o.method = method_->currentIndex() == 1 ? SurfaceMethod::kLocal : SurfaceMethod::kPolynomial;
+  constexpr SurfaceMethod kMethods[] = {SurfaceMethod::kAuto, SurfaceMethod::kPolynomial,
+                                        SurfaceMethod::kLocal};
+  o.method = kMethods[std::clamp(method_->currentIndex(), 0, 2)];
   if (order_->value() > 0) o.order = order_->value();
   return o;
 }
@@ -191,6 +196,33 @@ void FitPanel::ShowValidation(const calibration::FitResult& fit) {
     }
   }
   QString text = tr("%1 fit points, %2 validation points; ").arg(fit.n_fit).arg(fit.n_validation);
+  // Issue 21: the method and order per output, and the points the outlier pass flagged.
+  if (!fit.speeds.empty()) {
+    QStringList outputs;
+    const auto& r = fit.speeds.front();
+    for (int j = 0; j < kSurfaceOutputCount; ++j) {
+      outputs << tr("%1 %2 %3")
+                     .arg(QString::fromUtf8(OutputName(j).data(),
+                                            static_cast<int>(OutputName(j).size())))
+                     .arg(QString::fromUtf8(ToString(r.methods[j]).data(),
+                                            static_cast<int>(ToString(r.methods[j]).size())))
+                     .arg(r.orders[j]);
+    }
+    text += tr("surfaces: %1; ").arg(outputs.join(QStringLiteral(", ")));
+  }
+  std::size_t flagged_fit = 0, flagged_validation = 0;
+  for (const auto& r : fit.speeds) {
+    flagged_fit += r.flagged_fit.size();
+    flagged_validation += r.flagged_validation.size();
+  }
+  if (flagged_fit + flagged_validation > 0) {
+    text += tr("%1 calibration points left out and %2 validation points flagged as bad "
+               "(validation without them: alpha %3, beta %4 deg RMSE); ")
+                .arg(flagged_fit)
+                .arg(flagged_validation)
+                .arg(fit.validation_without_flagged.alpha_deg.rmse, 0, 'f', 4)
+                .arg(fit.validation_without_flagged.beta_deg.rmse, 0, 'f', 4);
+  }
   if (fit.gate.passed) {
     text += tr("gate passed.");
   } else {

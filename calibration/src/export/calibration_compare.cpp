@@ -37,11 +37,10 @@ Blend BlendAt(const ProbeCalibration& c, double s) {
 }
 
 void EvaluateSpeed(const SpeedCalibration& s, double x, double y, Values& out) {
-  if (s.method == SurfaceMethod::kLocal) {
-    s.local->Evaluate(x, y, std::span<double>(out));
-    return;
+  if (s.UsesLocal()) s.local->Evaluate(x, y, std::span<double>(out));
+  for (int j = 0; j < kSurfaceOutputCount; ++j) {
+    if (s.methods[j] == SurfaceMethod::kPolynomial) out[j] = s.surfaces[j].Evaluate(x, y);
   }
-  for (int j = 0; j < kSurfaceOutputCount; ++j) out[j] = s.surfaces[j].Evaluate(x, y);
 }
 
 Values Evaluate(const ProbeCalibration& c, const Blend& b, double x, double y) {
@@ -63,9 +62,8 @@ struct Box {
     y1 = std::min(y1, s.centre[1] + s.half_range[1]);
   }
   void Intersect(const SpeedCalibration& s) {
-    if (s.method == SurfaceMethod::kLocal) {
-      Intersect(s.local->scaling());
-    } else {
+    if (s.UsesLocal()) Intersect(s.local->scaling());
+    if (s.UsesPolynomials()) {
       for (const auto& p : s.surfaces) Intersect(p.scaling);
     }
   }

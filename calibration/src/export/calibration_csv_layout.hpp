@@ -59,6 +59,14 @@ inline constexpr std::array<std::string_view, 13> kValidationBins = {
     "scope", "bin",     "alpha_lo_deg", "alpha_hi_deg", "beta_lo_deg", "beta_hi_deg", "quantity",
     "n",     "invalid", "rmse",         "max",          "p95",         "bias"};
 inline constexpr std::array<std::string_view, 2> kWarnings = {"warning", "text"};
+// Optional, after [sources] (issue 21): per speed report and output the method used and both
+// methods' leave-one-out RMSE; then the points the outlier pass flagged. The validation
+// statistics without the flagged points are scopes "<report> clean" of [validation].
+inline constexpr std::array<std::string_view, 5> kReportMethods = {
+    "report", "output", "method", "loo_rmse_poly", "loo_rmse_local"};
+inline constexpr std::array<std::string_view, 9> kFlaggedPoints = {
+    "report",   "set",      "line",         "alpha_deg", "beta_deg",
+    "quantity", "residual", "robust_sigma", "reason"};
 inline constexpr std::array<std::string_view, 4> kSources = {"source", "path", "sha256", "bytes"};
 // Optional, after [sources]: the Monte Carlo uncertainty map (calibration_uncertainty.hpp).
 inline constexpr std::array<std::string_view, 2> kUncertaintySettings = {"key", "value"};

@@ -108,9 +108,9 @@ Result<InputScaling> Scaling(const Row& r, std::size_t first) {
 Result<SpeedCalibration> ReadSpeedRow(const Row& r, std::size_t k) {
   SpeedCalibration s;
   PROBECAL_EXPORT_TRY(r.Expect(0, Index(k)));
-  auto method = ParseSurfaceMethod(r.Text(1));
-  if (!method) return r.FailColumn(1, method.error().message);
-  s.method = *method;
+  auto methods = ParseMethods(r.Text(1));
+  if (!methods) return r.FailColumn(1, methods.error().message);
+  s.methods = *methods;
   PROBECAL_EXPORT_GET(cone, r.Number(2));
   PROBECAL_EXPORT_GET(n_fit, Int(r, 3, 0, kMaxCount));
   s.max_cone_deg = *cone;
@@ -312,9 +312,10 @@ Result<CalibrationDocument> ParseCalibrationCsv(std::string_view bytes, std::str
   }
   for (std::size_t k = 0; k < speeds->rows.size(); ++k) {
     PROBECAL_EXPORT_GET(s, ReadSpeedRow(speeds->rows[k], k));
-    if (s->method == SurfaceMethod::kPolynomial) {
+    if (s->UsesPolynomials()) {
       PROBECAL_EXPORT_TRY(ReadPolynomial(src, k, *surfaces, *coefs, *cv, *s));
-    } else {
+    }
+    if (s->UsesLocal()) {
       PROBECAL_EXPORT_TRY(ReadLocal(src, k, *local, *settings, *points, *s));
     }
     c.speeds.push_back(std::move(*s));

@@ -2,6 +2,7 @@
 // validation statistics and bins, warnings, sources), read by calibration_csv_read_reports.cpp.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "csv_table.hpp"
@@ -11,9 +12,10 @@ namespace probecal::calibration::csv_read {
 
 struct ReportTables {
   csv::Table speed_reports, validation, bins, warnings, sources;
+  std::optional<csv::Table> methods, flagged;  // absent in files written before issue 21
 };
 
-// The five sections, in file order.
+// The five sections and the two optional ones, in file order.
 Status ReadReportSections(csv::Reader& reader, ReportTables& tables);
 
 // Fills speed_reports, validation, warnings and provenance.sources of `document`;

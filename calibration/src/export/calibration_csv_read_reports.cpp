@@ -107,8 +107,73 @@ Status ReadReportSections(csv::Reader& rd, ReportTables& t) {
   PROBECAL_EXPORT_GET(sources, rd.Section("sources", L::kSources));
   t = {std::move(*reports), std::move(*validation), std::move(*bins), std::move(*warnings),
        std::move(*sources)};
+  auto next_is = [&](const char* name) {
+    const csv::Record* next = rd.Peek();
+    return next != nullptr && next->fields.size() == 1 && next->fields[0] == name;
+  };
+  if (next_is("[report_methods]")) {
+    PROBECAL_EXPORT_GET(methods, rd.Section("report_methods", L::kReportMethods));
+    t.methods = std::move(*methods);
+  }
+  if (next_is("[flagged_points]")) {
+    PROBECAL_EXPORT_GET(flagged, rd.Section("flagged_points", L::kFlaggedPoints));
+    t.flagged = std::move(*flagged);
+  }
   return {};
 }
+
+namespace {
+
+// Per speed report and output: the method and both leave-one-out RMSE (four rows per report).
+Status ReadMethods(const std::string& src, csv::Table& t, CalibrationDocument& d) {
+  for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
+    SpeedFitReport& r = d.speed_reports[k];
+    for (int j = 0; j < kSurfaceOutputCount; ++j) {
+      PROBECAL_EXPORT_GET(taken,
+                          t.Take(src, "report " + Index(k) + " " + std::string(OutputName(j))));
+      const Row* row = *taken;
+      PROBECAL_EXPORT_TRY(row->Expect(0, Index(k)));
+      PROBECAL_EXPORT_TRY(row->Expect(1, std::string(OutputName(j))));
+      auto m = ParseSurfaceMethod(row->Text(2));
+      if (!m || *m == SurfaceMethod::kAuto) return row->FailColumn(2, "expected poly or local");
+      r.methods[j] = *m;
+      PROBECAL_EXPORT_GET(poly, row->OptionalNumber(3));
+      PROBECAL_EXPORT_GET(local, row->OptionalNumber(4));
+      r.loo_rmse_poly[j] = poly->value_or(kNotAvailable);
+      r.loo_rmse_local[j] = local->value_or(kNotAvailable);
+    }
+  }
+  return t.Done();
+}
+
+Status ReadFlagged(csv::Table& t, CalibrationDocument& d) {
+  for (const Row& row : t.rows) {
+    PROBECAL_EXPORT_GET(k, row.Integer(0, 1, static_cast<std::int64_t>(d.speed_reports.size())));
+    SpeedFitReport& r = d.speed_reports[static_cast<std::size_t>(*k - 1)];
+    const std::string& set = row.Text(1);
+    if (set != "fit" && set != "validation") return row.FailColumn(1, "expected fit or validation");
+    FlaggedPoint p;
+    p.source = r.source;
+    PROBECAL_EXPORT_GET(line, row.Integer(2, 0, kMaxCount));
+    p.line = *line;
+    double* numbers[] = {&p.alpha_deg, &p.beta_deg};
+    for (std::size_t c = 0; c < 2; ++c) {
+      PROBECAL_EXPORT_GET(v, row.Number(3 + c));
+      *numbers[c] = *v;
+    }
+    p.quantity = row.Text(5);
+    PROBECAL_EXPORT_GET(residual, row.OptionalNumber(6));
+    PROBECAL_EXPORT_GET(score, row.OptionalNumber(7));
+    p.residual = residual->value_or(kNotAvailable);
+    p.score = score->value_or(kNotAvailable);
+    p.reason = row.Text(8);
+    (set == "fit" ? r.flagged_fit : r.flagged_validation).push_back(std::move(p));
+  }
+  t.next = t.rows.size();
+  return {};
+}
+
+}  // namespace
 
 Status AssembleReports(const std::string& src, const Row& n_reports, const Row& has_validation,
                        ReportTables& t, CalibrationDocument& d) {
@@ -151,6 +216,22 @@ Status AssembleReports(const std::string& src, const Row& n_reports, const Row& 
     PROBECAL_EXPORT_TRY(ReadScope(src, Index(k), t.validation, v));
     PROBECAL_EXPORT_TRY(ReadBins(Index(k), t.bins, v));
   }
+  for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
+    SpeedFitReport& r = d.speed_reports[k];
+    r.validation_without_flagged = r.validation;
+    const std::string clean = Index(k) + " clean";
+    if (!t.validation.Peek() || t.validation.Peek()->Text(0) != clean) continue;
+    r.validation_without_flagged = {};
+    PROBECAL_EXPORT_TRY(ReadScope(src, clean, t.validation, r.validation_without_flagged));
+    PROBECAL_EXPORT_TRY(ReadBins(clean, t.bins, r.validation_without_flagged));
+  }
+  for (SpeedFitReport& r : d.speed_reports) {
+    r.methods.fill(SurfaceMethod::kPolynomial);
+    r.loo_rmse_poly.fill(kNotAvailable);
+    r.loo_rmse_local.fill(kNotAvailable);
+  }
+  if (t.methods) PROBECAL_EXPORT_TRY(ReadMethods(src, *t.methods, d));
+  if (t.flagged) PROBECAL_EXPORT_TRY(ReadFlagged(*t.flagged, d));
   for (std::size_t k = 0; k < t.warnings.rows.size(); ++k) {
     const Row& r = t.warnings.rows[k];
     PROBECAL_EXPORT_TRY(r.Expect(0, Index(k)));

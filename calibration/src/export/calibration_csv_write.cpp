@@ -61,17 +61,17 @@ void WriteSpeeds(csv::Writer& w, const ProbeCalibration& c) {
   for (std::size_t s = 0; s < c.speeds.size(); ++s) {
     const SpeedCalibration& sp = c.speeds[s];
     const FlowConditions& f = sp.conditions;
-    w.Row({Int(static_cast<std::int64_t>(s + 1)), std::string(ToString(sp.method)),
-           Num(sp.max_cone_deg), Int(sp.n_fit), Num(f.mach), Num(f.mach_nominal),
-           Num(f.dynamic_pressure_pa), Num(f.static_pressure_pa), Num(f.temperature_k),
-           Num(f.relative_humidity_pct), Num(f.density_kg_m3), Num(f.speed_m_s), Num(f.reynolds)});
+    w.Row({Int(static_cast<std::int64_t>(s + 1)), MethodsToText(sp.methods), Num(sp.max_cone_deg),
+           Int(sp.n_fit), Num(f.mach), Num(f.mach_nominal), Num(f.dynamic_pressure_pa),
+           Num(f.static_pressure_pa), Num(f.temperature_k), Num(f.relative_humidity_pct),
+           Num(f.density_kg_m3), Num(f.speed_m_s), Num(f.reynolds)});
   }
 }
 
 void WritePolynomial(csv::Writer& w, const ProbeCalibration& c) {
   w.Section("poly_surfaces", L::kPolySurfaces);
   for (std::size_t s = 0; s < c.speeds.size(); ++s) {
-    if (c.speeds[s].method != SurfaceMethod::kPolynomial) continue;
+    if (!c.speeds[s].UsesPolynomials()) continue;
     for (int k = 0; k < kSurfaceOutputCount; ++k) {
       const PolynomialSurface& p = c.speeds[s].surfaces[k];
       w.Row({Int(static_cast<std::int64_t>(s + 1)), Out(k), std::string(file_format::kBasis),
@@ -81,7 +81,7 @@ void WritePolynomial(csv::Writer& w, const ProbeCalibration& c) {
   }
   w.Section("poly_coefficients", L::kPolyCoefficients);
   for (std::size_t s = 0; s < c.speeds.size(); ++s) {
-    if (c.speeds[s].method != SurfaceMethod::kPolynomial) continue;
+    if (!c.speeds[s].UsesPolynomials()) continue;
     for (int k = 0; k < kSurfaceOutputCount; ++k) {
       const PolynomialSurface& p = c.speeds[s].surfaces[k];
       const auto terms = export_format::TermExponents(p.order);
@@ -94,7 +94,7 @@ void WritePolynomial(csv::Writer& w, const ProbeCalibration& c) {
   w.Section("cross_validation", L::kCrossValidation);
   for (std::size_t s = 0; s < c.speeds.size(); ++s) {
     const SpeedCalibration& sp = c.speeds[s];
-    if (sp.method != SurfaceMethod::kPolynomial || sp.cv_rmse.cols() != kSurfaceOutputCount) {
+    if (!sp.UsesPolynomials() || sp.cv_rmse.cols() != kSurfaceOutputCount) {
       continue;
     }
     for (Eigen::Index r = 0; r < sp.cv_rmse.rows(); ++r) {
@@ -107,7 +107,7 @@ void WritePolynomial(csv::Writer& w, const ProbeCalibration& c) {
 void WriteLocal(csv::Writer& w, const ProbeCalibration& c) {
   auto local_speeds = [&](auto&& row) {
     for (std::size_t s = 0; s < c.speeds.size(); ++s) {
-      if (c.speeds[s].method == SurfaceMethod::kLocal && c.speeds[s].local) {
+      if (c.speeds[s].UsesLocal() && c.speeds[s].local) {
         row(Int(static_cast<std::int64_t>(s + 1)), *c.speeds[s].local);
       }
     }
@@ -160,6 +160,11 @@ void WriteValidation(csv::Writer& w, const CalibrationDocument& d) {
   for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
     scopes.emplace_back(Int(static_cast<std::int64_t>(k + 1)), &d.speed_reports[k].validation);
   }
+  for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
+    if (d.speed_reports[k].flagged_validation.empty()) continue;
+    scopes.emplace_back(Int(static_cast<std::int64_t>(k + 1)) + " clean",
+                        &d.speed_reports[k].validation_without_flagged);
+  }
   w.Section("validation", L::kValidation);
   for (const auto& [scope, v] : scopes) {
     const ErrorStats* stats[] = {&v->alpha_deg, &v->beta_deg, &v->q_rel};
@@ -210,6 +215,25 @@ std::string WriteCalibrationCsv(const CalibrationDocument& d) {
   for (std::size_t k = 0; k < d.provenance.sources.size(); ++k) {
     const SourceFile& f = d.provenance.sources[k];
     w.Row({Int(static_cast<std::int64_t>(k + 1)), f.path, f.sha256, std::to_string(f.bytes)});
+  }
+  w.Section("report_methods", L::kReportMethods);
+  for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
+    const SpeedFitReport& r = d.speed_reports[k];
+    for (int j = 0; j < kSurfaceOutputCount; ++j) {
+      w.Row({Int(static_cast<std::int64_t>(k + 1)), Out(j), std::string(ToString(r.methods[j])),
+             Num(r.loo_rmse_poly[j]), Num(r.loo_rmse_local[j])});
+    }
+  }
+  w.Section("flagged_points", L::kFlaggedPoints);
+  for (std::size_t k = 0; k < d.speed_reports.size(); ++k) {
+    const SpeedFitReport& r = d.speed_reports[k];
+    for (auto [set, list] :
+         {std::pair{"fit", &r.flagged_fit}, std::pair{"validation", &r.flagged_validation}}) {
+      for (const FlaggedPoint& p : *list) {
+        w.Row({Int(static_cast<std::int64_t>(k + 1)), set, Int(p.line), Num(p.alpha_deg),
+               Num(p.beta_deg), p.quantity, Num(p.residual), Num(p.score), p.reason});
+      }
+    }
   }
   if (d.uncertainty) {
     const UncertaintyMap& u = *d.uncertainty;

@@ -140,9 +140,9 @@ class DocumentReader {
       *slot = *v;
     }
     PROBECAL_EXPORT_GET(method_text, rd_.Text(speeds, list, "method", k));
-    auto method = ParseSurfaceMethod(*method_text);
-    if (!method) return rd_.Fail(path + ".method", method.error().message);
-    s.method = *method;
+    auto methods = ParseMethods(*method_text);
+    if (!methods) return rd_.Fail(path + ".method", methods.error().message);
+    s.methods = *methods;
     PROBECAL_EXPORT_GET(cone, rd_.Number(speeds, list, "max_cone_deg", k));
     PROBECAL_EXPORT_GET(n_fit, rd_.Integer(speeds, list, "n_fit", 0, 1'000'000'000, k));
     PROBECAL_EXPORT_GET(min_order, rd_.Integer(speeds, list, "cv_min_order", 0, 64, k));
@@ -156,7 +156,7 @@ class DocumentReader {
     s.cv_rmse =
         Eigen::Map<const Eigen::MatrixXd>(cv->values.data(), static_cast<Eigen::Index>(cv->rows),
                                           static_cast<Eigen::Index>(cv->cols));
-    if (s.method == SurfaceMethod::kPolynomial) {
+    if (s.UsesPolynomials()) {
       PROBECAL_EXPORT_GET(surfaces, rd_.Member(speeds, list, "surfaces", k));
       for (int j = 0; j < kSurfaceOutputCount; ++j) {
         const std::string name(OutputName(j));
@@ -164,7 +164,8 @@ class DocumentReader {
         PROBECAL_EXPORT_GET(p, Surface(*sv, path + ".surfaces." + name));
         s.surfaces[j] = std::move(*p);
       }
-    } else {
+    }
+    if (s.UsesLocal()) {
       PROBECAL_EXPORT_GET(lv, rd_.Member(speeds, list, "local", k));
       PROBECAL_EXPORT_GET(local, Local(*lv, path + ".local"));
       s.local = std::move(*local);

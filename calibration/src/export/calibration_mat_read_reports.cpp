@@ -65,6 +65,61 @@ Result<ValidationReport> Validation(const mat::Reader& rd, matvar_t* v, const st
 
 }  // namespace
 
+Result<std::vector<FlaggedPoint>> Flagged(const mat::Reader& rd, matvar_t* v, const std::string& p,
+                                          const std::string& source) {
+  std::vector<FlaggedPoint> out;
+  if (mat::Reader::IsEmpty(v)) return out;
+  PROBECAL_EXPORT_GET(n, rd.StructCount(v, p));
+  for (std::size_t i = 0; i < *n; ++i) {
+    FlaggedPoint f;
+    f.source = source;
+    PROBECAL_EXPORT_GET(line, rd.Integer(v, p, "line", 0, kMaxCount, i));
+    f.line = *line;
+    for (auto [slot, key] :
+         {std::pair{&f.alpha_deg, "alpha_deg"}, std::pair{&f.beta_deg, "beta_deg"},
+          std::pair{&f.residual, "residual"}, std::pair{&f.score, "robust_sigma"}}) {
+      PROBECAL_EXPORT_GET(x, rd.Number(v, p, key, i));
+      *slot = *x;
+    }
+    PROBECAL_EXPORT_GET(quantity, rd.Text(v, p, "quantity", i));
+    PROBECAL_EXPORT_GET(reason, rd.Text(v, p, "reason", i));
+    f.quantity = std::move(*quantity);
+    f.reason = std::move(*reason);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+// The outlier pass's fields (issue 21); files written before it have none of them.
+Status ReadOutlierFields(const mat::Reader& rd, matvar_t* reports, const std::string& rp,
+                         std::size_t k, SpeedFitReport& r) {
+  r.methods.fill(SurfaceMethod::kPolynomial);
+  r.loo_rmse_poly.fill(kNotAvailable);
+  r.loo_rmse_local.fill(kNotAvailable);
+  r.validation_without_flagged = r.validation;
+  if (Mat_VarGetStructFieldByName(reports, "methods", k) == nullptr) return {};
+  const std::string at = Indexed(rp, k);
+  PROBECAL_EXPORT_GET(text, rd.Text(reports, rp, "methods", k));
+  auto methods = ParseMethods(*text);
+  if (!methods) return rd.Fail(at + ".methods", methods.error().message);
+  r.methods = *methods;
+  for (auto [slot, key] : {std::pair{&r.loo_rmse_poly, "loo_rmse_poly"},
+                           std::pair{&r.loo_rmse_local, "loo_rmse_local"}}) {
+    PROBECAL_EXPORT_GET(m, rd.Doubles(reports, rp, key, 1, kSurfaceOutputCount, k));
+    for (int j = 0; j < kSurfaceOutputCount; ++j) (*slot)[j] = m->values[j];
+  }
+  for (auto [list, key] : {std::pair{&r.flagged_fit, "flagged_fit_points"},
+                           std::pair{&r.flagged_validation, "flagged_validation_points"}}) {
+    PROBECAL_EXPORT_GET(v, rd.Member(reports, rp, key, k));
+    PROBECAL_EXPORT_GET(points, Flagged(rd, *v, at + "." + key, r.source));
+    *list = std::move(*points);
+  }
+  PROBECAL_EXPORT_GET(clean, rd.Member(reports, rp, "validation_without_flagged", k));
+  PROBECAL_EXPORT_GET(v, Validation(rd, *clean, at + ".validation_without_flagged"));
+  r.validation_without_flagged = std::move(*v);
+  return {};
+}
+
 Status ReadReports(const mat::Reader& rd, matvar_t* top, const std::string& tp,
                    CalibrationDocument& d) {
   PROBECAL_EXPORT_GET(validation, rd.Member(top, tp, "validation"));
@@ -96,6 +151,7 @@ Status ReadReports(const mat::Reader& rd, matvar_t* top, const std::string& tp,
     PROBECAL_EXPORT_GET(val, rd.Member(*reports, rp, "validation", k));
     PROBECAL_EXPORT_GET(v, Validation(rd, *val, Indexed(rp, k) + ".validation"));
     r.validation = std::move(*v);
+    PROBECAL_EXPORT_TRY(ReadOutlierFields(rd, *reports, rp, k, r));
     d.speed_reports.push_back(std::move(r));
   }
   PROBECAL_EXPORT_GET(warnings, rd.Member(top, tp, "warnings"));

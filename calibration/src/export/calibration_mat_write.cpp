@@ -92,7 +92,7 @@ Var LocalVar(Builder& b, const LocalSurface& l) {
 }
 
 Var SpeedVar(Builder& b, const SpeedCalibration& s) {
-  const bool poly = s.method == SurfaceMethod::kPolynomial;
+  const bool poly = s.UsesPolynomials();
   Var surfaces = b.Empty();
   if (poly) {
     std::vector<mat::Field> fields;
@@ -103,14 +103,14 @@ Var SpeedVar(Builder& b, const SpeedCalibration& s) {
   }
   const Eigen::MatrixXd& cv = s.cv_rmse;
   return b.Struct({{"conditions", ConditionsVar(b, s.conditions)},
-                   {"method", b.Text(ToString(s.method), "method")},
+                   {"method", b.Text(MethodsToText(s.methods), "method")},
                    {"max_cone_deg", b.Number(s.max_cone_deg)},
                    {"n_fit", b.Number(s.n_fit)},
                    {"surfaces", std::move(surfaces)},
                    {"cv_min_order", b.Number(s.cv_min_order)},
                    {"cv_rmse", b.Matrix(cv.data(), static_cast<std::size_t>(cv.rows()),
                                         static_cast<std::size_t>(cv.cols()))},
-                   {"local", !poly && s.local ? LocalVar(b, *s.local) : b.Empty()}});
+                   {"local", s.UsesLocal() && s.local ? LocalVar(b, *s.local) : b.Empty()}});
 }
 
 Var StatsVar(Builder& b, const ErrorStats& s) {
@@ -141,6 +141,20 @@ Var ValidationVar(Builder& b, const ValidationReport& r) {
                    {"bins", b.StructArray(L::kBinFields, std::move(bins))}});
 }
 
+Var FlaggedVar(Builder& b, const std::vector<FlaggedPoint>& points) {
+  std::vector<Var> items;
+  for (const FlaggedPoint& p : points) {
+    items.push_back(b.Struct({{"line", b.Number(static_cast<double>(p.line))},
+                              {"alpha_deg", b.Number(p.alpha_deg)},
+                              {"beta_deg", b.Number(p.beta_deg)},
+                              {"quantity", b.Text(p.quantity, "flagged point quantity")},
+                              {"residual", b.Number(p.residual)},
+                              {"robust_sigma", b.Number(p.score)},
+                              {"reason", b.Text(p.reason, "flagged point reason")}}));
+  }
+  return b.StructArray(L::kFlaggedFields, std::move(items));
+}
+
 Var ReportsVar(Builder& b, const std::vector<SpeedFitReport>& reports) {
   std::vector<Var> items;
   for (const auto& r : reports) {
@@ -153,7 +167,13 @@ Var ReportsVar(Builder& b, const std::vector<SpeedFitReport>& reports) {
                   {"n_fit", b.Number(D(r.n_fit))},
                   {"n_validation", b.Number(D(r.n_validation))},
                   {"low_denominator_fit_points", b.Number(D(r.low_denominator_fit_points))},
-                  {"validation", ValidationVar(b, r.validation)}}));
+                  {"validation", ValidationVar(b, r.validation)},
+                  {"methods", b.Text(MethodsToText(r.methods), "speed_reports.methods")},
+                  {"loo_rmse_poly", b.Row(r.loo_rmse_poly)},
+                  {"loo_rmse_local", b.Row(r.loo_rmse_local)},
+                  {"flagged_fit_points", FlaggedVar(b, r.flagged_fit)},
+                  {"flagged_validation_points", FlaggedVar(b, r.flagged_validation)},
+                  {"validation_without_flagged", ValidationVar(b, r.validation_without_flagged)}}));
   }
   return b.StructArray(L::kReportFields, std::move(items));
 }

@@ -28,7 +28,7 @@ Result<Denormalised> Describe(const CalibrationDocument& d) {
   try {
     Denormalised out;
     out.document = WriteCalibrationJson(d);
-    out.method = std::string(ToString(d.calibration.speeds.front().method));
+    out.method = MethodsToText(d.calibration.speeds.front().methods);
     out.definition = std::string(ToString(d.calibration.coefficients));
     nlohmann::json orders = nlohmann::json::array();
     for (const SpeedCalibration& s : d.calibration.speeds) {

@@ -25,7 +25,7 @@ TEST_P(CsvRoundTrip, ImportAppliesBitForBitAndLosesNothing) {
   auto back = ParseCalibrationCsv(csv, "cal.csv");
   ASSERT_TRUE(back) << back.error().ToString();
   ASSERT_EQ(back->calibration.speeds.size(), c.files.size());
-  EXPECT_EQ(back->calibration.speeds[0].method, c.method);
+  EXPECT_EQ(back->calibration.speeds[0].methods, doc.calibration.speeds[0].methods);
   for (const auto& points : export_test::ValidationSets(c)) {
     export_test::ExpectSameApply(doc.calibration, back->calibration, points);
   }

@@ -23,6 +23,7 @@ CalibrationDocument FitDocument(const std::string& file, int order, const std::s
   EXPECT_TRUE(pcf) << pcf.error().ToString();
   const ProbeDescription probe = ProbeFromPcf(*pcf);
   FitOptions options;
+  options.method = SurfaceMethod::kPolynomial;
   options.order = order;
   auto fit = FitProbeCalibration(probe, {SpeedDataFromPcf(*pcf, probe.ports)}, options);
   EXPECT_TRUE(fit) << fit.error().ToString();

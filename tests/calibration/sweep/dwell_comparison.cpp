@@ -88,6 +88,9 @@ Result<DwellRun> RunOne(const DwellSetup& setup, const SettlePolicy& settle,
   description.serial = "Kirk";
   const SpeedData speed = SpeedDataFromSweep(*stored, description.ports, "sweep");
   FitOptions fit_options;
+  // Issue #4 compared the dwell policies with polynomial surfaces; kept so (with auto's local
+  // surfaces on this 49-point grid the adaptive dwell's beta is 12 % worse, not 10 %).
+  fit_options.method = SurfaceMethod::kPolynomial;
   auto fit = FitProbeCalibration(description, {speed}, fit_options);
   if (!fit) return std::unexpected(fit.error());
   run.alpha_rmse_deg = fit->validation.alpha_deg.rmse;

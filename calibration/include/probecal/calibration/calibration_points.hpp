@@ -28,6 +28,8 @@ struct CalibrationPoints {
   [[nodiscard]] std::vector<double> DynamicPressure() const;  // P0 - Ps
   // Keeps points with cone <= max_cone_deg.
   [[nodiscard]] CalibrationPoints WithMaxCone(double max_cone_deg) const;
+  // Keeps the points i with keep[i].
+  [[nodiscard]] CalibrationPoints Where(const std::vector<bool>& keep) const;
 };
 
 CalibrationPoints PointsFromPcf(const std::vector<PcfPoint>& points, const PortMap& ports);

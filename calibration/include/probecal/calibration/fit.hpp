@@ -1,7 +1,10 @@
 // Fit orchestration: from calibration points of one or more speeds to a ProbeCalibration, judged
 // on validation points the fit never saw. Per speed: compute coefficients, choose surface orders
-// by cross-validation (or take the one given), fit alpha, beta, Cp_total, Cp_static; then apply
-// the finished calibration to every validation point and report the errors.
+// by cross-validation (or take the one given), fit alpha, beta, Cp_total, Cp_static by global
+// polynomials, local weighted least squares, or (auto, the default) whichever of the two
+// leave-one-out cross-validates better per output over all speeds; bad calibration points are
+// found and left out (fit_outliers.hpp); then apply the finished calibration to every validation
+// point, flag bad ones the same way, and report the errors with and without them.
 #pragma once
 
 #include <optional>
@@ -9,6 +12,7 @@
 #include <vector>
 
 #include "probecal/calibration/calibration_points.hpp"
+#include "probecal/calibration/fit_outliers.hpp"
 #include "probecal/core/local_surface.hpp"
 #include "probecal/core/probe_calibration.hpp"
 #include "probecal/core/progress.hpp"
@@ -18,8 +22,9 @@
 namespace probecal::calibration {
 
 struct FitOptions {
-  SurfaceMethod method = SurfaceMethod::kPolynomial;
-  std::optional<int> order;  // poly: 1..8, local: degree 1..3; empty = chosen by cross-validation
+  SurfaceMethod method = SurfaceMethod::kAuto;
+  // poly: 1..8, local: degree 1..3 (not with auto); empty = chosen by cross-validation
+  std::optional<int> order;
   CoefficientDefinition coefficients = CoefficientDefinition::kTreasterYocum;
   OrderSelectionOptions cross_validation;
   LocalSurfaceOptions local;
@@ -30,6 +35,7 @@ struct FitOptions {
   double validation_max_cone_deg = 20.5;
   double bin_width_deg = 5.0;
   AcceptanceGate gate;
+  OutlierOptions outliers;
 
   [[nodiscard]] Status Validate() const;
 };
@@ -38,15 +44,22 @@ struct SpeedFitReport {
   std::string source;
   double mach_nominal = 0.0;
   std::array<int, kSurfaceOutputCount> orders{};
-  std::size_t n_fit = 0;
+  OutputMethods methods{};
+  // Leave-one-out RMSE per output of each method on this speed's fit points (NaN: not fitted).
+  std::array<double, kSurfaceOutputCount> loo_rmse_poly{}, loo_rmse_local{};
+  std::size_t n_fit = 0;  // points fitted (without the flagged ones)
   std::size_t n_validation = 0;
   std::size_t low_denominator_fit_points = 0;
   ValidationReport validation;  // this speed's validation points through the whole calibration
+  ValidationReport validation_without_flagged;
+  std::vector<FlaggedPoint> flagged_fit;         // left out of the fit
+  std::vector<FlaggedPoint> flagged_validation;  // in `validation`, not in `..._without_flagged`
 };
 
 struct FitResult {
   ProbeCalibration calibration;
-  ValidationReport validation;         // all validation points of all speeds
+  ValidationReport validation;  // all validation points of all speeds
+  ValidationReport validation_without_flagged;
   std::vector<SpeedFitReport> speeds;  // in calibration (ascending speed) order
   GateVerdict gate;
   std::vector<std::string> warnings;

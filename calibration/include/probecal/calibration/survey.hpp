@@ -20,7 +20,10 @@ struct SurveyRow {
   std::size_t n_fit = 0;
   std::size_t n_validation = 0;
   std::array<int, kSurfaceOutputCount> orders{};
-  ErrorStats alpha_deg, beta_deg, q_rel;
+  OutputMethods methods{};
+  std::size_t flagged_fit = 0, flagged_validation = 0;      // the outlier pass (issue 21)
+  ErrorStats alpha_deg, beta_deg, q_rel;                    // all validation points
+  ErrorStats alpha_deg_clean, beta_deg_clean, q_rel_clean;  // without the flagged ones
 };
 
 // Fleet limits on per-file RMSE values; defaults are issue #2's acceptance for Aeroprobe 16328.

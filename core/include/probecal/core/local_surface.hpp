@@ -48,6 +48,10 @@ class LocalSurface {
   // All outputs at (x, y) in unscaled coefficient space; out has outputs() entries.
   void Evaluate(double x, double y, std::span<double> out) const;
 
+  // Leave-one-out residuals of the chosen settings at every stored point (n x outputs: the value
+  // without point i minus point i's value; +inf where the neighbourhood is degenerate).
+  [[nodiscard]] Eigen::MatrixXd LeaveOneOutResiduals() const;
+
   [[nodiscard]] int outputs() const { return static_cast<int>(values_.cols()); }
   [[nodiscard]] const std::vector<LocalFitSetting>& settings() const { return settings_; }
   [[nodiscard]] const std::vector<double>& x() const { return x_; }
@@ -74,6 +78,7 @@ class LocalSurface {
   Eigen::MatrixXd values_;       // n x outputs
   std::vector<LocalFitSetting> settings_;
   std::vector<double> loo_rmse_;
+  Eigen::MatrixXd loo_residuals_;  // of the chosen settings, kept by Build
   std::vector<Node> nodes_;
   int root_ = -1;
 };

@@ -26,9 +26,16 @@ enum class SurfaceOutput : int { kAlpha = 0, kBeta = 1, kCpTotal = 2, kCpStatic 
 inline constexpr int kSurfaceOutputCount = 4;
 std::string_view OutputName(int output);  // alpha_deg, beta_deg, cp_total, cp_static
 
-enum class SurfaceMethod { kPolynomial, kLocal };
-std::string_view ToString(SurfaceMethod method);  // "poly" | "local"
+// kAuto is a fit option only (issue 21): each output gets the method that cross-validates better.
+enum class SurfaceMethod { kPolynomial, kLocal, kAuto };
+std::string_view ToString(SurfaceMethod method);  // "poly" | "local" | "auto"
 Result<SurfaceMethod> ParseSurfaceMethod(std::string_view text);
+
+using OutputMethods = std::array<SurfaceMethod, kSurfaceOutputCount>;
+// "poly" or "local" when every output has it, else one per output joined by '/' in output order
+// ("local/local/poly/local"): the method field of the CSV and MATLAB exports.
+std::string MethodsToText(const OutputMethods& methods);
+Result<OutputMethods> ParseMethods(std::string_view text);  // the inverse; poly or local only
 
 // Which quantity multi-speed calibrations are interpolated in.
 enum class SpeedVariable { kMach, kReynolds, kDynamicPressure };
@@ -52,16 +59,25 @@ struct FlowConditions {
 
 struct SpeedCalibration {
   FlowConditions conditions;
-  SurfaceMethod method = SurfaceMethod::kPolynomial;
-  std::array<PolynomialSurface, kSurfaceOutputCount> surfaces;  // method == kPolynomial
-  std::shared_ptr<const LocalSurface> local;                    // method == kLocal
+  // The surface each output is evaluated from. When any output is kPolynomial all four
+  // `surfaces` are stored; when any is kLocal, `local` holds all four outputs (a "mixed" speed
+  // has both, as `fit --method auto` makes it).
+  OutputMethods methods{SurfaceMethod::kPolynomial, SurfaceMethod::kPolynomial,
+                        SurfaceMethod::kPolynomial, SurfaceMethod::kPolynomial};
+  std::array<PolynomialSurface, kSurfaceOutputCount> surfaces;
+  std::shared_ptr<const LocalSurface> local;
   double max_cone_deg = 0.0;  // widest cone angle among the fit points
   int n_fit = 0;
   // Cross-validation RMSE per candidate order (rows from cv_min_order) and output; may be empty.
   Eigen::MatrixXd cv_rmse;
   int cv_min_order = 1;
 
-  // Orders (poly) or local degrees, per output.
+  void SetMethod(SurfaceMethod method) { methods.fill(method); }
+  [[nodiscard]] bool UsesPolynomials() const;
+  [[nodiscard]] bool UsesLocal() const;
+  // "poly", "local" or "mixed".
+  [[nodiscard]] std::string_view MethodLabel() const;
+  // Orders (poly outputs) or local degrees (local outputs), per output.
   [[nodiscard]] std::array<int, kSurfaceOutputCount> Orders() const;
   [[nodiscard]] Status Validate() const;
 };

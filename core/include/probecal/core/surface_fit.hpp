@@ -55,4 +55,12 @@ Result<std::vector<PolynomialSurface>> FitPolynomialSurfaces(const SurfaceSample
                                                              const InputScaling& scaling,
                                                              std::span<const int> orders);
 
+// Leave-one-out residuals of the surfaces of the given orders (n x m: the value at point i of the
+// fit without point i, minus point i's value), exactly and without refitting: e_i / (1 - h_ii)
+// from the hat matrix of one QR. The same criterion as LocalSurface::LeaveOneOutResiduals, so
+// the two methods can be compared point by point (fit --method auto, the outlier pass).
+Result<Eigen::MatrixXd> PolynomialLeaveOneOutResiduals(const SurfaceSamples& samples,
+                                                       const InputScaling& scaling,
+                                                       std::span<const int> orders);
+
 }  // namespace probecal
