@@ -106,12 +106,13 @@ int RunApply(const QStringList& arguments) {
   if (auto ok = WriteFileAtomically(out_path, calibration::FormatFlowTable(*table, *flow)); !ok) {
     return Fail("apply", ok.error(), kExitFailure);
   }
-  std::fprintf(stderr,
-               "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
-               "calibrated cone, %zu outside calibrated speeds, %zu unresolved: not finite, or a "
-               "static pressure at or below vacuum)\n",
-               summary.samples, out_path.c_str(), summary.low_denominator, summary.outside_cone,
-               summary.outside_speed, summary.invalid);
+  std::fprintf(
+      stderr,
+      "probecal apply: %zu rows -> %s (flags: %zu low denominator, %zu outside "
+      "calibrated cone, %zu outside calibrated speeds, %zu unresolved: not finite, or a hole or "
+      "the static pressure at or below vacuum)\n",
+      summary.samples, out_path.c_str(), summary.low_denominator, summary.outside_cone,
+      summary.outside_speed, summary.invalid);
   return kExitOk;
 }
 

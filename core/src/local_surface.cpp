@@ -34,9 +34,12 @@ LocalSystem BuildSystem(double xs, double ys, const std::vector<double>& px,
     const double t = 1.0 - q * q * q;
     const double sw = std::sqrt(t * t * t);
     sys.sqrt_w(r) = sw;
+    // Monomials u^(d-j) v^j by products (std::pow per term was most of the cost of a build).
+    double pu[4] = {1.0, u, u * u, u * u * u};
+    double pv[4] = {1.0, v, v * v, v * v * v};
     int c = 0;
     for (int d = 0; d <= degree; ++d) {
-      for (int j = 0; j <= d; ++j) sys.a(r, c++) = sw * std::pow(u, d - j) * std::pow(v, j);
+      for (int j = 0; j <= d; ++j) sys.a(r, c++) = sw * pu[d - j] * pv[j];
     }
   }
   return sys;

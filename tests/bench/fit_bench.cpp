@@ -121,7 +121,25 @@ BENCHMARK_CAPTURE(BM_FitProbeCalibrationAeroprobe, local, SurfaceMethod::kLocal)
     ->Unit(benchmark::kMillisecond);
 // Issue 21's target: the default fit (auto: both methods and the outlier pass) <= 50 ms.
 BENCHMARK_CAPTURE(BM_FitProbeCalibrationAeroprobe, auto, SurfaceMethod::kAuto)
-    -> Unit(benchmark::kMillisecond);
+    -> Unit(benchmark::kMillisecond);  // NOLINT(whitespace): clang-format splits "auto"
+
+// The same with 10 calibration points' angle labels shifted by 2 deg: the outlier pass flags
+// them and both methods are fitted again without them (issue 21's worst case).
+void BM_FitProbeCalibrationAeroprobeWithBadPoints(benchmark::State& state) {
+  AeroprobeData d = Aeroprobe();
+  for (std::size_t i = 0; i < 10; ++i) d.speeds[0].fit.alpha_deg[17 + 47 * i] += 2.0;
+  const calibration::FitOptions options;
+  for (auto _ : state) {
+    auto result = calibration::FitProbeCalibration(d.probe, d.speeds, options);
+    if (!result) {
+      state.SkipWithError(result.error().ToString().c_str());
+      break;
+    }
+    state.counters["flagged"] = static_cast<double>(result->speeds[0].flagged_fit.size());
+    benchmark::DoNotOptimize(result->calibration.speeds.data());
+  }
+}
+BENCHMARK(BM_FitProbeCalibrationAeroprobeWithBadPoints)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace probecal::bench

@@ -222,6 +222,31 @@ TEST(ApplyCalibration, InvalidSamplesAreFlaggedAndNaN) {
   EXPECT_EQ(summary.invalid, 4u);
 }
 
+// Issue 21 (a local surface extrapolates to finite values where a polynomial does not): a hole
+// whose absolute pressure lies at or below vacuum is unresolved, whatever the surfaces give.
+TEST(ApplyCalibration, Issue21AHoleBelowVacuumIsUnresolvedWithEitherSurface) {
+  const auto pts = testmodel::MakeGridPoints(HemisphereProbe(),
+                                             CoefficientDefinition::kTreasterYocum, 22.0, 2.0);
+  auto speed = testmodel::LocalSpeed(pts, {18, 2}, testmodel::StandardConditions(0.1));
+  ASSERT_TRUE(speed.has_value()) << speed.error().message;
+  const ProbeCalibration local =
+      testmodel::MakeCalibration({*speed}, CoefficientDefinition::kTreasterYocum);
+  for (const ProbeCalibration* cal : {&PolyCalibration(), &local}) {
+    Flows f = RandomFlows(3, 5.0, 9);
+    const std::vector<double> reference(3, 101325.0);
+    f.columns.right[1] -= 200000.0;  // absolute: about -99 kPa
+    PressureSeries series = f.columns.Series();
+    series.reference_pressure = reference;
+    ApplySummary summary;
+    auto out = ApplyCalibration(*cal, series, {}, &summary);
+    ASSERT_TRUE(out.has_value());
+    EXPECT_EQ(out->flags[0], 0u);
+    EXPECT_EQ(out->flags[1], static_cast<std::uint32_t>(kFlagInvalid));
+    EXPECT_TRUE(std::isnan(out->alpha_deg[1]));
+    EXPECT_EQ(summary.invalid, 1u);
+  }
+}
+
 TEST(ApplyCalibration, ConeAndDenominatorFlags) {
   ProbeCalibration cal = PolyCalibration();
   cal.speeds[0].max_cone_deg = 15.0;

@@ -38,7 +38,8 @@ enum ApplyFlag : std::uint32_t {
   kFlagLowDenominator = 1U << 0,  // coefficient denominator < min_denominator_fraction * q
   kFlagOutsideCone = 1U << 1,     // cone angle beyond the calibrated one (+ margin)
   kFlagOutsideSpeed = 1U << 2,    // speed outside the calibrated speeds: nearest speed used
-  kFlagInvalid = 1U << 3,         // non-finite input or denominator <= 0: outputs are NaN
+  kFlagInvalid = 1U << 3,  // non-finite input or output, denominator <= 0, or a hole or the static
+                           // pressure at or below vacuum: outputs are NaN
 };
 
 struct FlowSolution {
