@@ -108,7 +108,9 @@ Result<CalibrationPoints> ValidateAndFlag(const ProbeCalibration& cal, const Cal
     errors(row, 1) = est->beta_deg[i] - val.beta_deg[i];
     errors(row, 2) = est->dynamic_pressure[i] / q[i] - 1.0;
   }
-  const std::vector<PointScore> scores = ScorePoints(errors);
+  const double a = o.outliers.min_sigma_angle_deg;
+  const std::vector<PointScore> scores =
+      ScorePoints(errors, Eigen::RowVector3d(a, a, o.outliers.min_sigma_coefficient));
   std::vector<bool> keep(val.size(), true);
   static constexpr std::string_view kNames[] = {"alpha_deg", "beta_deg", "q_rel"};
   for (std::size_t i = 0; i < val.size(); ++i) {

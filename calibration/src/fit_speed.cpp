@@ -15,13 +15,16 @@ Status OutlierOptions::Validate() const {
     return MakeError(ErrorCode::kInvalidArgument,
                      "outlier threshold must be at least 3 robust sigma");
   }
+  if (!(min_sigma_angle_deg >= 0.0) || !(min_sigma_coefficient >= 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument, "outlier sigma floors must be >= 0");
+  }
   if (!(max_fraction >= 0.0 && max_fraction < 0.5)) {
     return MakeError(ErrorCode::kInvalidArgument, "outlier fraction must lie in [0, 0.5)");
   }
   return {};
 }
 
-Eigen::RowVectorXd RobustSigma(const Eigen::MatrixXd& residuals) {
+Eigen::RowVectorXd RobustSigma(const Eigen::MatrixXd& residuals, const Eigen::RowVectorXd& floor) {
   Eigen::RowVectorXd sigma(residuals.cols());
   for (Eigen::Index j = 0; j < residuals.cols(); ++j) {
     std::vector<double> v;
@@ -34,13 +37,14 @@ Eigen::RowVectorXd RobustSigma(const Eigen::MatrixXd& residuals) {
     }
     const double median = stats::Median(v);
     for (double& x : v) x = std::abs(x - median);
-    sigma(j) = std::max(1.4826 * stats::Median(v), 1e-12);
+    sigma(j) = std::max({1.4826 * stats::Median(v), floor(j), 1e-12});
   }
   return sigma;
 }
 
-std::vector<PointScore> ScorePoints(const Eigen::MatrixXd& residuals) {
-  const Eigen::RowVectorXd sigma = RobustSigma(residuals);
+std::vector<PointScore> ScorePoints(const Eigen::MatrixXd& residuals,
+                                    const Eigen::RowVectorXd& floor) {
+  const Eigen::RowVectorXd sigma = RobustSigma(residuals, floor);
   Eigen::RowVectorXd median(residuals.cols());
   for (Eigen::Index j = 0; j < residuals.cols(); ++j) {
     std::vector<double> v;
@@ -175,7 +179,8 @@ std::vector<FlaggedIndex> FlagCalibrationPoints(const SpeedCandidates& c,
   std::vector<PointScore> score;
   for (const Eigen::MatrixXd* loo : {&c.loo_poly, &c.loo_local}) {
     if (loo->size() == 0) continue;
-    std::vector<PointScore> s = ScorePoints(*loo);
+    const double a = options.min_sigma_angle_deg, k = options.min_sigma_coefficient;
+    std::vector<PointScore> s = ScorePoints(*loo, Eigen::RowVector4d(a, a, k, k));
     if (score.empty()) {
       score = std::move(s);
       continue;

@@ -24,6 +24,10 @@ struct OutlierOptions {
   // More calibration points flagged than this fraction of a speed's points fails the gate (they
   // are still left out of the fit and listed).
   double max_fraction = 0.05;
+  // Floors of the robust sigmas: a residual is an outlier only when it is also large in the
+  // field's terms (noise-free or model data have tiny, heavy-tailed residuals at the edges).
+  double min_sigma_angle_deg = 0.005;
+  double min_sigma_coefficient = 5e-4;  // Cp_total, Cp_static, and q as a fraction
   // The gate judges the validation points without the flagged ones (default: all points, so
   // nothing is hidden).
   bool gate_without_flagged_validation = false;
@@ -44,8 +48,8 @@ struct FlaggedPoint {
 };
 
 // Robust sigma per column: 1.4826 x the median absolute deviation from the column's median,
-// over its finite entries (a floor of 1e-12 keeps exact data from flagging rounding).
-Eigen::RowVectorXd RobustSigma(const Eigen::MatrixXd& residuals);
+// over its finite entries, and at least floor[column].
+Eigen::RowVectorXd RobustSigma(const Eigen::MatrixXd& residuals, const Eigen::RowVectorXd& floor);
 
 // Score per point: the largest |residual - median| / sigma over the columns, and that column.
 struct PointScore {
@@ -53,6 +57,7 @@ struct PointScore {
   int column = 0;
   double residual = 0.0;
 };
-std::vector<PointScore> ScorePoints(const Eigen::MatrixXd& residuals);
+std::vector<PointScore> ScorePoints(const Eigen::MatrixXd& residuals,
+                                    const Eigen::RowVectorXd& floor);
 
 }  // namespace probecal::calibration
