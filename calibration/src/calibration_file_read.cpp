@@ -132,7 +132,7 @@ Status CrossValidationFromJson(const Reader& rd, const json& j, const std::strin
 Result<SpeedCalibration> SpeedFromJson(const Reader& rd, const json& j, const std::string& path) {
   if (auto known = rd.OnlyKnown(j, path,
                                 {"conditions", "method", "max_cone_deg", "n_fit", "surfaces",
-                                 "cross_validation", "local"});
+                                 "cross_validation", "local", "methods"});
       !known)
     return std::unexpected(known.error());
   SpeedCalibration s;

@@ -111,6 +111,22 @@ TEST(CalibrationFile, ErrorsNameTheMember) {
   j = nlohmann::json::parse(good);
   j["coefficients"] = "five-hole-magic";
   ExpectError(j.dump(), "five-hole-magic");
+  // Issue 21: per-output methods and the outlier pass's report fields.
+  j = nlohmann::json::parse(good);
+  j["speeds"][0]["method"] = "mixed";
+  ExpectError(j.dump(), "speeds[0]: missing member 'methods'");
+  j["speeds"][0]["methods"] = {
+      {"alpha_deg", "local"}, {"beta_deg", "auto"}, {"cp_total", "poly"}, {"cp_static", "poly"}};
+  ExpectError(j.dump(), "speeds[0].methods.beta_deg");
+  j = nlohmann::json::parse(good);
+  j["speeds"][0]["method"] = "auto";
+  ExpectError(j.dump(), "speeds[0].method");
+  j = nlohmann::json::parse(good);
+  j["speed_reports"][0]["flagged_fit_points"] = {{{"line", 7}, {"alpha_deg", "x"}}};
+  ExpectError(j.dump(), "flagged_fit_points[0]");
+  j = nlohmann::json::parse(good);
+  j["speed_reports"][0]["leave_one_out_rmse"].erase("cp_static");
+  ExpectError(j.dump(), "leave_one_out_rmse.cp_static");
 }
 
 TEST(CalibrationFile, InvalidJsonReportsTheByteOffset) {

@@ -26,6 +26,13 @@ TEST_P(CsvRoundTrip, ImportAppliesBitForBitAndLosesNothing) {
   ASSERT_TRUE(back) << back.error().ToString();
   ASSERT_EQ(back->calibration.speeds.size(), c.files.size());
   EXPECT_EQ(back->calibration.speeds[0].methods, doc.calibration.speeds[0].methods);
+  if (c.method == SurfaceMethod::kAuto) {
+    EXPECT_EQ(doc.calibration.speeds[0].MethodLabel(), "mixed") << "the case must stay mixed";
+  }
+  // The JSON file reads back to the same document too (a mixed speed: "methods").
+  auto json = ParseCalibrationJson(WriteCalibrationJson(doc), "cal.json");
+  ASSERT_TRUE(json) << json.error().ToString();
+  EXPECT_EQ(WriteCalibrationJson(*json), WriteCalibrationJson(doc));
   for (const auto& points : export_test::ValidationSets(c)) {
     export_test::ExpectSameApply(doc.calibration, back->calibration, points);
   }
@@ -72,6 +79,32 @@ class CsvErrors : public ::testing::Test {
   static inline CalibrationDocument* doc_ = nullptr;
   static inline std::string* text_ = nullptr;
 };
+
+// Issue 21: the method field and the outlier pass's sections.
+TEST_F(CsvErrors, MethodsAndFlaggedPointsAreChecked) {
+  const std::int64_t speed = LineOf("1,poly,");
+  ASSERT_GT(speed, 0);
+  std::string row;
+  for (const auto& l : text::SplitLines(*text_)) {
+    if (l.number == speed) row = std::string(l.text);
+  }
+  for (const char* bad : {"local/poly", "auto", "local/poly/auto/poly"}) {
+    std::string replaced = row;
+    replaced.replace(2, 4, bad);
+    const Error e = ParseError(ReplaceLine(speed, replaced));
+    EXPECT_EQ(e.line, speed) << bad;
+    EXPECT_NE(e.ToString().find("method"), std::string::npos) << e.ToString();
+  }
+  const std::int64_t methods = LineOf("1,alpha_deg,poly,");
+  ASSERT_GT(methods, 0);
+  const Error e = ParseError(ReplaceLine(methods, "1,alpha_deg,auto,0.1,0.1"));
+  EXPECT_EQ(e.line, methods);
+  const std::int64_t header = LineOf("report,set,line");
+  ASSERT_GT(header, 0);
+  const Error f = ParseError(ReplaceLine(header + 1, "1,refit,3,0,0,alpha_deg,1,20,why"));
+  EXPECT_EQ(f.line, header + 1);
+  EXPECT_NE(f.ToString().find("fit or validation"), std::string::npos) << f.ToString();
+}
 
 TEST_F(CsvErrors, TheExportReadsBack) {
   auto r = ParseCalibrationCsv(*text_, "cal.csv");

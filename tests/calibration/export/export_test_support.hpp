@@ -36,7 +36,9 @@ inline std::vector<Case> Cases() {
           {"local_single", SurfaceMethod::kLocal, {"16328-8/16328-8_M100.csv"}},
           {"local_multi",
            SurfaceMethod::kLocal,
-           {"16328-8/16328-8_M100.csv", "16328-8/16328-8_M200.csv"}}};
+           {"16328-8/16328-8_M100.csv", "16328-8/16328-8_M200.csv"}},
+          // Issue 21: auto picks local/poly/local/local on this file, a mixed speed.
+          {"auto_mixed", SurfaceMethod::kAuto, {"16328-1/16328-1_M200.csv"}}};
 }
 
 inline SpeedData LoadSpeed(const std::string& file) {
